@@ -65,43 +65,19 @@ impl<T: Real> Forces<T> {
 }
 
 /// Lift and drag coefficients `(C_L, C_D)` at the angle of attack
-/// `alpha` (rad), from the Dickinson-Lehmann-Sane fits used over `0..180` deg
-/// (in `f32` their polynomial form, see [`fitted_force_coefficients`]).
+/// `alpha` (rad), from the Dickinson-Lehmann-Sane fits used over `0..180` deg.
 #[inline]
 pub fn force_coefficients<T: Real>(alpha_rad: T) -> (T, T) {
     let (sin_alpha, cos_alpha) = crate::fastmath::sin_cos(alpha_rad);
-    if uses_fitted_coefficients::<T>() {
-        return fitted_force_coefficients(cos_alpha, nalgebra::ComplexField::abs(sin_alpha));
-    }
     force_coefficients_from(cos_alpha, sin_alpha, alpha_rad)
 }
 
-/// Whether `T` evaluates the lift and drag fits in their polynomial form
-/// ([`Kernels::LIFT_FIT`](crate::fastmath::Kernels::LIFT_FIT) non-empty: `f32`).
+/// Whether `T`'s blade element interpolates its forces in a
+/// [`ForceTable`](crate::fastmath::ForceTable) (`f32`) rather than
+/// evaluating the fits exactly (`f64`).
 #[inline(always)]
-pub fn uses_fitted_coefficients<T: crate::fastmath::Kernels>() -> bool {
-    let [cos_part, _] = T::LIFT_FIT;
-    !cos_part.is_empty()
-}
-
-/// `(C_L, C_D)` from `cos(alpha)` and `sin(alpha) >= 0` without the angle:
-/// each fit as `p(cos alpha) + sin(alpha) q(cos alpha)`, which on `alpha in
-/// [0, pi]` is an arbitrary trigonometric polynomial of degree `deg p`. The
-/// coefficients are fitted to the exact fits (tested bound in `f32`: 1.5e-6
-/// absolute), so the element needs neither `atan2` nor the shifted sines.
-#[inline(always)]
-pub fn fitted_force_coefficients<L: Lane>(cos_alpha: L, sin_alpha: L) -> (L, L)
-where
-    L::Scalar: crate::fastmath::Kernels,
-{
-    use crate::fastmath::Kernels;
-    use crate::lanes::horner;
-    let [lift_cos, lift_sin] = <L::Scalar as Kernels>::LIFT_FIT;
-    let [drag_cos, drag_sin] = <L::Scalar as Kernels>::DRAG_FIT;
-    (
-        horner(lift_cos, cos_alpha) + sin_alpha * horner(lift_sin, cos_alpha),
-        horner(drag_cos, cos_alpha) + sin_alpha * horner(drag_sin, cos_alpha),
-    )
+pub fn uses_force_table<T: crate::fastmath::Kernels>() -> bool {
+    T::FORCE_TABLE.is_some()
 }
 
 /// The exact fits from `cos(alpha)`, `sin(alpha)` and `alpha` (rad).
@@ -384,10 +360,9 @@ pub fn angle_of_attack<T: Real>(
 /// with `v` along the chord no lift.
 #[inline(always)]
 fn station_force<L: Lane>(along: L, across: L, area_m2: L) -> (L, L) {
-    if uses_fitted_coefficients::<L::Scalar>() {
-        station_force_fitted(along, across, area_m2)
-    } else {
-        station_force_exact(along, across, area_m2)
+    match <L::Scalar as crate::fastmath::Kernels>::FORCE_TABLE {
+        Some(table) => station_force_tabulated(along, across, area_m2, table),
+        None => station_force_exact(along, across, area_m2),
     }
 }
 
@@ -413,29 +388,39 @@ fn station_force_exact<L: Lane>(along: L, across: L, area_m2: L) -> (L, L) {
     )
 }
 
-/// [`station_force`] with the fits in the velocity direction's cosine and
-/// sine ([`fitted_force_coefficients`]): with `c = along/|v|`, `s =
-/// |across|/|v|`, `F_c = A |v|^2 (C_L s - C_D c)` and `F_p = A |v|^2
-/// (sign(across) C_L c + C_D across/|v|)`.
+/// [`station_force`] interpolated in `table` (see
+/// [`ForceTable`](crate::fastmath::ForceTable)): with `s = |along| +
+/// |across|` and `q = |across| / s`, `(F_c, F_p) = A s^2 (H_c(q), sign(across)
+/// H_p(q))`; one division, no square root, and one table row of two cubics.
 #[inline(always)]
-fn station_force_fitted<L: Lane>(along: L, across: L, area_m2: L) -> (L, L) {
+fn station_force_tabulated<L: Lane>(
+    along: L,
+    across: L,
+    area_m2: L,
+    table: &crate::fastmath::ForceTable<L::Scalar>,
+) -> (L, L) {
     let zero = L::splat(L::Scalar::of(0.0));
-    let speed_sq = along * along + across * across;
-    // At rest every factor below is zero, and so is the force.
-    let inverse_speed = L::select(speed_sq.greater(zero), speed_sq.rsqrt(), zero);
-    let cos_alpha = along * inverse_speed;
-    let sin_signed = across * inverse_speed;
-    let sin_alpha = sin_signed.magnitude();
-    let (lift, drag) = fitted_force_coefficients(cos_alpha, sin_alpha);
-    let signed_lift = L::select(
-        across.greater(zero),
-        lift,
-        L::select(across.less(zero), -lift, zero),
+    let across_abs = across.magnitude();
+    let sum = along.magnitude() + across_abs;
+    // At rest q = 0 (finite) and the force A s^2 H is zero.
+    let pseudo_angle = across_abs / (sum + L::splat(table.denominator_floor_m_s));
+    // The sign bit of `along` picks the half alpha > pi/2.
+    let (x, [c0, c1, c2, c3, p0, p1, p2, p3]) = L::table_row(
+        pseudo_angle * L::splat(table.position_scale),
+        along,
+        &table.segments,
     );
-    let dynamic = area_m2 * speed_sq;
+    let chord = c0 + x * (c1 + x * (c2 + x * c3));
+    let normal = p0 + x * (p1 + x * (p2 + x * p3));
+    let dynamic = area_m2 * sum * sum;
+    let normal_force = dynamic * normal;
     (
-        dynamic * (lift * sin_alpha - drag * cos_alpha),
-        dynamic * (signed_lift * cos_alpha + drag * sin_signed),
+        dynamic * chord,
+        L::select(
+            across.greater(zero),
+            normal_force,
+            L::select(across.less(zero), -normal_force, zero),
+        ),
     )
 }
 
@@ -1040,27 +1025,134 @@ mod tests {
         }
     }
 
+    /// The exact `(G_c, G_p)` of docs/model.md §3 at `alpha` (rad), with the
+    /// fits in degrees: the chord-frame force per `A |v|^2` for `across > 0`.
+    fn exact_scaled_forces(alpha: f64) -> (f64, f64) {
+        let deg = alpha.to_degrees();
+        let cl = 0.225 + 1.58 * (2.13 * deg - 7.20).to_radians().sin();
+        let cd = 1.92 - 1.55 * (2.04 * deg - 9.82).to_radians().cos();
+        (
+            cl * alpha.sin() - cd * alpha.cos(),
+            cl * alpha.cos() + cd * alpha.sin(),
+        )
+    }
+
+    /// Angles of attack over `[0, pi]`: a dense grid, and the ends, the
+    /// seam at `pi/2` and their neighbourhoods.
+    fn test_angles() -> impl Iterator<Item = f64> {
+        let pi = core::f64::consts::PI;
+        let special = [0.0, pi / 2.0, pi].into_iter().flat_map(move |centre| {
+            [-1e-3, -1e-5, -1e-7, 0.0, 1e-7, 1e-5, 1e-3]
+                .into_iter()
+                .map(move |offset| (centre + offset).clamp(0.0, pi))
+        });
+        (0..=40_000)
+            .map(move |i| pi * i as f64 / 40_000.0)
+            .chain(special)
+    }
+
     #[test]
-    fn fitted_coefficients_stay_within_their_bound_of_the_exact_fits() {
-        // f32 evaluates the fits as polynomials in (cos alpha, sin alpha):
-        // within 1.5e-6 of the fits in degrees over the whole range.
+    fn force_table_interpolates_the_exact_forces() {
+        // The generated table evaluated in f64: the interpolation error
+        // alone, as F / (A |v|^2) against the exact form (bound 8e-7;
+        // measured 6.7e-7, where H's error of 3.6e-7 is divided by
+        // q^2 + (1-q)^2 >= 1/2).
+        let table = &crate::fastmath::FORCE_TABLE_F64;
+        let mut worst = 0.0f64;
+        for alpha in test_angles() {
+            let (along, across) = (alpha.cos(), alpha.sin());
+            let speed_sq = along * along + across * across;
+            let (chord, normal) = station_force_tabulated(along, across, 1.0, table);
+            let (g_c, g_p) = exact_scaled_forces(alpha);
+            let normal_exact = if across > 0.0 { g_p } else { 0.0 };
+            worst = worst
+                .max((chord / speed_sq - g_c).abs())
+                .max((normal / speed_sq - normal_exact).abs());
+        }
+        assert!(worst < 8e-7, "largest error {worst:e}");
+        // Continuous with a continuous slope where segments meet, the seam
+        // at pi/2 excepted (there the halves meet end to end).
+        let half = crate::fastmath::FORCE_TABLE_SEGMENTS / 2;
+        for (j, pair) in table.segments.windows(2).enumerate() {
+            if j + 1 == half {
+                continue;
+            }
+            if let [left, right] = pair {
+                for component in [0, 4] {
+                    let end: f64 = left[component..component + 4].iter().sum();
+                    let end_slope =
+                        left[component + 1] + 2.0 * left[component + 2] + 3.0 * left[component + 3];
+                    assert!((end - right[component]).abs() < 1e-14, "segment {j}");
+                    assert!(
+                        (end_slope - right[component + 1]).abs() < 1e-12,
+                        "segment {j}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn f32_element_forces_stay_within_their_bound_of_the_exact_fits() {
+        // The f32 kernel as it runs (table in f32, f32 arithmetic) against
+        // the exact form at the angle of its own f32 inputs: F / (A |v|^2)
+        // within 1.5e-6, over speeds from 1e-3 to 1e3 m/s and both signs of
+        // `across` (F_p changes sign, F_c does not).
+        let mut worst = 0.0f64;
+        for speed in [1e-3, 0.37, 1.0, 2.9, 1e3] {
+            for alpha in test_angles() {
+                for sign in [1.0f64, -1.0] {
+                    let along = (speed * alpha.cos()) as f32;
+                    let across = (sign * speed * alpha.sin()) as f32;
+                    let area = 0.37f32;
+                    let (chord, normal) = station_force(along, across, area);
+                    let (a, c) = (f64::from(along), f64::from(across));
+                    let scale = f64::from(area) * (a * a + c * c);
+                    let (g_c, g_p) = exact_scaled_forces(c.abs().atan2(a));
+                    let normal_exact = if c == 0.0 { 0.0 } else { g_p * c.signum() };
+                    worst = worst
+                        .max((f64::from(chord) / scale - g_c).abs())
+                        .max((f64::from(normal) / scale - normal_exact).abs());
+                }
+            }
+        }
+        assert!(worst < 1.5e-6, "largest error {worst:e}");
+        assert!(uses_force_table::<f32>() && !uses_force_table::<f64>());
+        // At rest: exactly no force, and finite.
+        assert_eq!(station_force(0.0f32, 0.0, 1.0), (0.0, 0.0));
+        assert_eq!(station_force(-0.0f32, -0.0, 1.0), (0.0, 0.0));
+        // Along the chord: no lift; drag against the motion.
+        let (chord, normal) = station_force(2.0f32, 0.0, 1.0);
+        assert_eq!(normal, 0.0);
+        assert!(
+            (f64::from(chord) / 4.0 + (1.92 - 1.55 * (-9.82f64).to_radians().cos())).abs() < 1.5e-6
+        );
+        // Any input stays memory-safe and gives no finite garbage.
+        for (along, across) in [
+            (f32::NAN, 1.0),
+            (1.0, f32::NAN),
+            (f32::INFINITY, 1.0),
+            (1.0, f32::INFINITY),
+        ] {
+            let (chord, normal) = station_force(along, across, 1.0);
+            assert!(!chord.is_finite() || !normal.is_finite() || (chord, normal) == (0.0, 0.0));
+        }
+    }
+
+    #[test]
+    fn f32_coefficients_follow_the_fits_in_degrees() {
+        // force_coefficients in f32 evaluates the exact form in f32.
         let mut worst = 0.0f64;
         for i in 0..=18_000 {
             let deg = 0.01 * i as f64;
             let cl_ref = 0.225 + 1.58 * (2.13 * deg - 7.20).to_radians().sin();
             let cd_ref = 1.92 - 1.55 * (2.04 * deg - 9.82).to_radians().cos();
-            let alpha = deg.to_radians();
-            let (cl, cd) = fitted_force_coefficients(alpha.cos() as f32, alpha.sin() as f32);
+            let (cl, cd) = force_coefficients(deg.to_radians() as f32);
             worst = worst
                 .max((f64::from(cl) - cl_ref).abs())
                 .max((f64::from(cd) - cd_ref).abs());
-            let (cl32, cd32) = force_coefficients(alpha as f32);
-            worst = worst
-                .max((f64::from(cl32) - cl_ref).abs())
-                .max((f64::from(cd32) - cd_ref).abs());
         }
         assert!(worst < 1.5e-6, "largest error {worst:e}");
-        assert!(uses_fitted_coefficients::<f32>() && !uses_fitted_coefficients::<f64>());
     }
 
     #[test]

@@ -32,13 +32,10 @@ pub trait Kernels: Sized + Copy + 'static {
     const COS_SHORT: &'static [Self];
     /// `(e^r - 1)/r` as a polynomial in `r`, lowest degree first.
     const EXPM1: &'static [Self];
-    /// The lift fit `C_L(alpha)` on `[0, pi]` as `p(cos alpha) + sin(alpha)
-    /// q(cos alpha)`: `[p, q]`, lowest degree first (see
-    /// [`aerodynamics`](crate::aerodynamics)). Empty where the fits are
-    /// evaluated exactly.
-    const LIFT_FIT: [&'static [Self]; 2];
-    /// The drag fit `C_D(alpha)` in the same form.
-    const DRAG_FIT: [&'static [Self]; 2];
+    /// The blade element's force table (see [`ForceTable`]): `Some` where
+    /// the element forces are interpolated (`f32`), `None` where they are
+    /// evaluated exactly (`f64`).
+    const FORCE_TABLE: Option<&'static ForceTable<Self>>;
     /// High part of `pi/2` (its product with a small integer is exact).
     const HALF_PI_HI: Self;
     /// `pi/2 - HALF_PI_HI`.
@@ -167,8 +164,7 @@ impl Kernels for f64 {
         -0.025_325_079_894_271_448,
     ];
     // Exact: angle of attack by atan2 and the shifted sines.
-    const LIFT_FIT: [&'static [f64]; 2] = [&[], &[]];
-    const DRAG_FIT: [&'static [f64]; 2] = [&[], &[]];
+    const FORCE_TABLE: Option<&'static ForceTable<f64>> = None;
     const HALF_PI_HI: f64 = 1.570_796_326_734_125_6;
     const HALF_PI_LO: f64 = 6.077_100_506_506_192e-11;
     const TANH_SATURATION: f64 = 19.5;
@@ -209,50 +205,7 @@ impl Kernels for f32 {
         -0.138_491_02,
         0.079_780_634,
     ];
-    // Fitted here by iteratively reweighted least squares (Lawson's
-    // algorithm, toward the minimax fit) on 40,001 points of [0, pi],
-    // degree 7 / 6 (lift), 6 / 5 (drag): largest error against the exact fits
-    // 7.3e-7 (lift) and 2.5e-7 (drag), 1.1e-6 and 8.5e-7 with f32 rounding.
-    const LIFT_FIT: [&'static [f32]; 2] = [
-        &[
-            0.084_854_187,
-            0.425_851_762,
-            0.245_645_815,
-            -0.943_806_534,
-            0.017_939_811_7,
-            0.215_042_633,
-            -0.002_050_094_55,
-            -0.016_504_814_4,
-        ],
-        &[
-            0.016_180_430_9,
-            2.929_181_39,
-            0.043_654_240_5,
-            0.430_529_802,
-            -0.006_677_120_99,
-            -0.074_308_623_9,
-            0.000_387_892_532,
-        ],
-    ];
-    const DRAG_FIT: [&'static [f32]; 2] = [
-        &[
-            3.542_202_67,
-            -0.009_550_672_83,
-            -3.117_268_83,
-            0.023_754_701,
-            -0.045_457_493_1,
-            -0.003_658_936_28,
-            0.002_688_755_46,
-        ],
-        &[
-            -0.081_327_420_8,
-            -0.333_039_501,
-            -0.129_639_006,
-            -0.009_766_712_27,
-            0.013_584_243_3,
-            0.000_873_118_258,
-        ],
-    ];
+    const FORCE_TABLE: Option<&'static ForceTable<f32>> = Some(&FORCE_TABLE_F32);
     const HALF_PI_HI: f32 = 1.570_312_5;
     const HALF_PI_LO: f32 = 4.838_267_9e-4;
     const TANH_SATURATION: f32 = 9.0;
@@ -296,6 +249,82 @@ impl Kernels for f32 {
         sin_cos(r)
     }
 }
+
+mod generated {
+    // Written by build.rs from the exact fits in f64.
+    include!(concat!(env!("OUT_DIR"), "/force_table.rs"));
+}
+
+/// Rows of a [`ForceTable`]: two halves (`along >= 0`, `along < 0`) of
+/// equally many segments, a power of two in all (a lane's row index is then
+/// reduced by a mask).
+pub const FORCE_TABLE_SEGMENTS: usize = 2 * generated::SEGMENTS_PER_HALF;
+const _: () = assert!(FORCE_TABLE_SEGMENTS.is_power_of_two());
+
+/// The blade element's scaled forces as piecewise cubics in a pseudo-angle,
+/// generated at build time from the exact Dickinson-Lehmann-Sane fits (in
+/// `f64`, by `core/build.rs`).
+///
+/// With `s = |along| + |across|` (m/s) and the pseudo-angle `q = |across| /
+/// s` in `[0, 1]`, an element's chord-frame force per `1/2 rho` is `(F_c,
+/// F_p) = A s^2 (H_c(q), sign(across) H_p(q))`, where `H = G(alpha) (q^2 +
+/// (1-q)^2)` (as `|v|^2 = s^2 (q^2 + (1-q)^2)`), `G_c = C_L sin(alpha) - C_D
+/// cos(alpha)`, `G_p = C_L cos(alpha) + C_D sin(alpha)`, and `alpha =
+/// atan2(q, 1-q)` for `along >= 0`, `pi - atan2(q, 1-q)` for `along < 0`
+/// (sign bit set). `H` is far smoother in `q` than `G` is, so few segments
+/// suffice, and `q` needs one division and no square root.
+///
+/// Each half has [`FORCE_TABLE_SEGMENTS`]` / 2` segments of equal width in
+/// `q`; at `u = q position_scale`, segment `floor(u)` holds `H_c` and `H_p`
+/// as cubics in `x = u - floor(u)`: cubic Hermite interpolants of the exact
+/// values and slopes at the knots, so `H` is continuous with a continuous
+/// derivative (finite-difference linearizations stay smooth). The two halves
+/// meet at `alpha = pi/2`. Interpolation error (tested): `H` within `4e-7`
+/// of the exact form in `f64`; the `f32` kernel's `F / (A |v|^2)` within
+/// `1.5e-6` of the exact `G`, rounding included.
+#[derive(Debug)]
+pub struct ForceTable<T: 'static> {
+    /// `u = q position_scale`: just below the segments per half, so that `q = 1`
+    /// (`along = 0`) falls in the last segment.
+    pub position_scale: T,
+    /// Added to `s` before dividing, so that an element at rest has `q = 0`
+    /// (the smallest normal number: lost in rounding for any `s` above about
+    /// `1e-31` m/s in `f32`).
+    pub denominator_floor_m_s: T,
+    /// Per segment `[H_c; 4]` then `[H_p; 4]`, each lowest degree first (-).
+    pub segments: [[T; 8]; FORCE_TABLE_SEGMENTS],
+}
+
+/// The generated `f64` table rounded to `f32` (to nearest, in const evaluation).
+#[allow(clippy::indexing_slicing)] // const evaluation: an out-of-range index fails the build
+const fn force_segments_f32() -> [[f32; 8]; FORCE_TABLE_SEGMENTS] {
+    let mut out = [[0.0f32; 8]; FORCE_TABLE_SEGMENTS];
+    let mut row = 0;
+    while row < FORCE_TABLE_SEGMENTS {
+        let mut k = 0;
+        while k < 8 {
+            out[row][k] = generated::FORCE_TABLE_F64[row][k] as f32;
+            k += 1;
+        }
+        row += 1;
+    }
+    out
+}
+
+/// The `f32` element's [`ForceTable`] (2 KiB of read-only data).
+pub static FORCE_TABLE_F32: ForceTable<f32> = ForceTable {
+    position_scale: generated::FORCE_TABLE_SCALE as f32,
+    denominator_floor_m_s: f32::MIN_POSITIVE,
+    segments: force_segments_f32(),
+};
+
+/// The generated table in `f64`, the reference its `f32` rounding is tested against.
+#[cfg(test)]
+pub(crate) static FORCE_TABLE_F64: ForceTable<f64> = ForceTable {
+    position_scale: generated::FORCE_TABLE_SCALE,
+    denominator_floor_m_s: f64::MIN_POSITIVE,
+    segments: generated::FORCE_TABLE_F64,
+};
 
 use crate::lanes::horner;
 

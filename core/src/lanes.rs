@@ -35,6 +35,16 @@ pub trait Lane:
     fn select(mask: Self::Mask, if_true: Self, if_false: Self) -> Self;
     /// Lane-wise `1 / sqrt(self)` (as [`Kernels::inverse_square_root`](crate::fastmath::Kernels::inverse_square_root)).
     fn rsqrt(self) -> Self;
+    /// Lane-wise lookup of one row of `rows` (`N` a power of two, so
+    /// that the index is a mask): row `floor(position)`, plus `N / 2` where
+    /// `mirror` has its sign bit set, modulo `N`; and `position -
+    /// floor(position)`. The row is the one meant for `position` in `[0,
+    /// N/2)`; any input is memory-safe (NaN selects row 0 or `N / 2`).
+    fn table_row<const N: usize>(
+        position: Self,
+        mirror: Self,
+        rows: &[[Self::Scalar; 8]; N],
+    ) -> (Self, [Self; 8]);
 }
 
 macro_rules! scalar_lane {
@@ -69,6 +79,20 @@ macro_rules! scalar_lane {
             #[inline(always)]
             fn rsqrt(self) -> $t {
                 crate::fastmath::Kernels::inverse_square_root(self)
+            }
+            #[inline(always)]
+            fn table_row<const N: usize>(
+                position: $t,
+                mirror: $t,
+                rows: &[[$t; 8]; N],
+            ) -> ($t, [$t; 8]) {
+                // Truncation toward zero, saturating (NaN gives 0): one
+                // float-to-integer conversion on the targets of interest.
+                let whole = position as u32;
+                let half = usize::from(mirror.is_sign_negative()) * (N / 2);
+                let index = (whole as usize).wrapping_add(half) % N;
+                let row = rows.get(index).copied().unwrap_or([0.0; 8]);
+                (position - whole as $t, row)
             }
         }
     };
@@ -159,11 +183,13 @@ pub fn element_lanes() -> &'static str {
 mod pair {
     use super::Lane;
     use core::arch::x86_64::{
-        __m128, __m128d, _mm_add_pd, _mm_add_ps, _mm_and_pd, _mm_and_ps, _mm_andnot_pd,
-        _mm_andnot_ps, _mm_cmpgt_pd, _mm_cmpgt_ps, _mm_cmplt_pd, _mm_cmplt_ps, _mm_div_pd,
-        _mm_div_ps, _mm_mul_pd, _mm_mul_ps, _mm_or_pd, _mm_or_ps, _mm_set1_pd, _mm_set1_ps,
-        _mm_set_pd, _mm_set_ps, _mm_sqrt_pd, _mm_sqrt_ps, _mm_storeu_pd, _mm_storeu_ps, _mm_sub_pd,
-        _mm_sub_ps, _mm_xor_pd, _mm_xor_ps,
+        __m128, __m128d, _mm_add_epi32, _mm_add_pd, _mm_add_ps, _mm_and_pd, _mm_and_ps,
+        _mm_and_si128, _mm_andnot_pd, _mm_andnot_ps, _mm_castps_si128, _mm_cmpgt_pd, _mm_cmpgt_ps,
+        _mm_cmplt_pd, _mm_cmplt_ps, _mm_cvtepi32_ps, _mm_cvttps_epi32, _mm_div_pd, _mm_div_ps,
+        _mm_loadu_ps, _mm_movehl_ps, _mm_movelh_ps, _mm_mul_pd, _mm_mul_ps, _mm_or_pd, _mm_or_ps,
+        _mm_set1_epi32, _mm_set1_pd, _mm_set1_ps, _mm_set_pd, _mm_set_ps, _mm_sqrt_pd, _mm_sqrt_ps,
+        _mm_srai_epi32, _mm_storeu_pd, _mm_storeu_ps, _mm_storeu_si128, _mm_sub_pd, _mm_sub_ps,
+        _mm_unpackhi_ps, _mm_unpacklo_ps, _mm_xor_pd, _mm_xor_ps,
     };
     use core::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -251,6 +277,22 @@ mod pair {
             // SAFETY: SSE2 is always available on x86-64.
             F64Pair(unsafe { _mm_div_pd(_mm_set1_pd(1.0), _mm_sqrt_pd(self.0)) })
         }
+        #[inline(always)]
+        fn table_row<const N: usize>(
+            position: Self,
+            mirror: Self,
+            rows: &[[f64; 8]; N],
+        ) -> (Self, [Self; 8]) {
+            // Lane by lane as the scalar (no f64 kernel uses a table).
+            let ((p0, p1), (m0, m1)) = (position.get(), mirror.get());
+            let (f0, r0) = f64::table_row(p0, m0, rows);
+            let (f1, r1) = f64::table_row(p1, m1, rows);
+            let mut out = [F64Pair::splat(0.0); 8];
+            for ((slot, a), b) in out.iter_mut().zip(r0).zip(r1) {
+                *slot = F64Pair::new(a, b);
+            }
+            (F64Pair::new(f0, f1), out)
+        }
     }
 
     /// Four `f32` in one SSE register.
@@ -336,6 +378,50 @@ mod pair {
             // As the f32 scalar: 1 / sqrt(x), both correctly rounded.
             // SAFETY: SSE is always available on x86-64.
             F32Quad(unsafe { _mm_div_ps(_mm_set1_ps(1.0), _mm_sqrt_ps(self.0)) })
+        }
+        #[inline(always)]
+        fn table_row<const N: usize>(
+            position: Self,
+            mirror: Self,
+            rows: &[[f32; 8]; N],
+        ) -> (Self, [Self; 8]) {
+            // As the scalar: truncation (equal to the scalar's for positions
+            // in [0, 2^31); NaN gives i32::MIN, whose row is 0 or N / 2),
+            // the exact difference, and the sign bit of `mirror`.
+            // SAFETY: SSE2 is always available on x86-64.
+            let (fraction, index) = unsafe {
+                let whole = _mm_cvttps_epi32(position.0);
+                let fraction = _mm_sub_ps(position.0, _mm_cvtepi32_ps(whole));
+                let sign = _mm_srai_epi32(_mm_castps_si128(mirror.0), 31);
+                let half = _mm_and_si128(sign, _mm_set1_epi32((N / 2) as i32));
+                (fraction, _mm_add_epi32(whole, half))
+            };
+            let mut indices = [0i32; 4];
+            // SAFETY: SSE2 is always available; `indices` holds four i32.
+            unsafe { _mm_storeu_si128(indices.as_mut_ptr().cast(), index) };
+            let [a, b, c, d] =
+                indices.map(|i| rows.get(i as usize % N).unwrap_or(&[0.0; 8]).as_ptr());
+            // Four rows of eight to eight quadruples: two 4x4 transposes.
+            // SAFETY: SSE is always available; each pointer is to eight f32.
+            let transpose = |offset: usize| unsafe {
+                let (ra, rb, rc, rd) = (
+                    _mm_loadu_ps(a.add(offset)),
+                    _mm_loadu_ps(b.add(offset)),
+                    _mm_loadu_ps(c.add(offset)),
+                    _mm_loadu_ps(d.add(offset)),
+                );
+                let (ab_low, cd_low) = (_mm_unpacklo_ps(ra, rb), _mm_unpacklo_ps(rc, rd));
+                let (ab_high, cd_high) = (_mm_unpackhi_ps(ra, rb), _mm_unpackhi_ps(rc, rd));
+                [
+                    F32Quad(_mm_movelh_ps(ab_low, cd_low)),
+                    F32Quad(_mm_movehl_ps(cd_low, ab_low)),
+                    F32Quad(_mm_movelh_ps(ab_high, cd_high)),
+                    F32Quad(_mm_movehl_ps(cd_high, ab_high)),
+                ]
+            };
+            let [c0, c1, c2, c3] = transpose(0);
+            let [c4, c5, c6, c7] = transpose(4);
+            (F32Quad(fraction), [c0, c1, c2, c3, c4, c5, c6, c7])
         }
     }
 }

@@ -12,6 +12,9 @@
 //! | [`atan2_upper`] (`y >= 0`, result in `[0, pi]`) | octant reduction, `atan(t) = pi/4 + atan((t-1)/(t+1))` past `tan(pi/8)`, least-squares polynomial in `t^2` (degree 9; `f32`: 4) fitted here to relative 1e-15 (`f32`: 2e-8) | 2e-15 relative | 3e-7 relative |
 //! | [`tanh`] | `expm1(2x) / (expm1(2x) + 2)`, `exp` by `2^k e^r`, `|r| <= ln2/2`, Taylor to `r^13` (`f32`: `r^7`) | 5e-16 absolute | 3e-7 absolute |
 //!
+//! The `f32` blade element interpolates its forces in a [`ForceTable`]
+//! generated at build time (bounds tested in `aerodynamics`).
+//!
 //! The bounds are asserted against `libm` in this module's tests. The Taylor
 //! coefficients are `1/n!` (Abramowitz & Stegun 4.2.1, 4.3.65, 4.3.66); the
 //! reduction constants split `pi/2` as in Cody & Waite (1980).

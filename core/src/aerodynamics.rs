@@ -649,61 +649,83 @@ pub fn wing_forces<T: Real>(
 
 /// What one phase node of a stroke average needs from the wing kinematics
 /// for a whole step (the controls are held over it): the stroke angle's
-/// sine and cosine and the rotation of the chord-frame force sums into S,
-/// `X = x_per_chord Σ F_c + x_per_normal Σ F_p` and likewise `Z` (the
-/// composition of the two rotations of [`wing_forces`]).
+/// sine and cosine for the element velocities, and both times the node's
+/// quadrature weight `w` for the node's share of the sums
+/// `Σ w cos(phi) F_t`, `Σ w F_n` and `Σ w sin(phi) Σ r F_n` (the stroke
+/// plane's rotation into S is applied once to those sums, not per node).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NodeFrame<T> {
     /// `sin(phi)`.
     pub sin_stroke: T,
     /// `cos(phi)`.
     pub cos_stroke: T,
-    x_per_chord: T,
-    x_per_normal: T,
-    z_per_chord: T,
-    z_per_normal: T,
+    /// `w sin(phi)`.
+    weighted_sin_stroke: T,
+    /// `w cos(phi)`.
+    weighted_cos_stroke: T,
 }
 
 impl<T: Real> NodeFrame<T> {
-    /// The frame of a node with kinematics `phase` and stroke angle
-    /// `(sin phi, cos phi)` in the stroke plane `plane`.
+    /// The frame of a node with quadrature weight `weight` (-) and stroke
+    /// angle `(sin phi, cos phi)`.
     #[inline(always)]
-    pub fn new(plane: &StrokePlane<T>, phase: &PhaseKinematics<T>, sin_cos_stroke: (T, T)) -> Self {
+    pub fn new(weight: T, sin_cos_stroke: (T, T)) -> Self {
         let (sin_stroke, cos_stroke) = sin_cos_stroke;
-        let (s_eta, c_eta) = (phase.sin_pitch, phase.cos_pitch);
-        let (sin_b, cos_b) = (plane.sin, plane.cos);
-        // e_c -> (c_eta, s_eta) and e_p -> (-s_eta, c_eta) in (t, n); then
-        // e_t -> cos(phi) (cos b, sin b) and n -> (sin b, -cos b) in S.
-        let tangent_x = cos_stroke * cos_b;
-        let tangent_z = cos_stroke * sin_b;
         NodeFrame {
             sin_stroke,
             cos_stroke,
-            x_per_chord: c_eta * tangent_x + s_eta * sin_b,
-            x_per_normal: c_eta * sin_b - s_eta * tangent_x,
-            z_per_chord: c_eta * tangent_z - s_eta * cos_b,
-            z_per_normal: -(s_eta * tangent_z) - c_eta * cos_b,
+            weighted_sin_stroke: weight * sin_stroke,
+            weighted_cos_stroke: weight * cos_stroke,
         }
     }
 }
 
-/// [`ElementLoop::station_sums`] as a function of its own: the element
-/// kernel then has every FPU register to itself instead of sharing them with
-/// the loop over phase nodes (inlined, the Cortex-M4F spills: measured 25-40 %
-/// more instructions per averaged step).
+/// Four values of one phase node passed to and from the outlined element
+/// loop in FPU registers: `#[repr(C)]` makes it a homogeneous
+/// floating-point aggregate, which the hard-float ARM calling convention
+/// passes and returns in `s0..s3` (or `d0..d3`) instead of through memory.
+#[repr(C)]
+#[derive(Clone, Copy)]
+struct NodeQuad<T> {
+    first: T,
+    second: T,
+    third: T,
+    fourth: T,
+}
+
+/// [`ElementLoop::station_sums`] for one node's chordwise velocity
+/// `[along_0, along_r, across_0, across_r]`, returning `(Σ F_c, Σ F_p,
+/// Σ r F_c, Σ r F_p)`, as a function of its own: the element kernel then
+/// has every FPU register to itself instead of sharing them with the loop
+/// over phase nodes (inlined, the Cortex-M4F spills: measured 25-40 % more
+/// instructions per averaged step). `extern "C"` for the register passing
+/// of [`NodeQuad`]; only Rust calls it.
+#[allow(improper_ctypes_definitions)]
 #[inline(never)]
-fn station_sums_outlined<T: Real>(
-    velocity: &ChordwiseVelocity<T>,
+extern "C" fn station_sums_outlined<T: Real>(
+    velocity: NodeQuad<T>,
     stations: &[Station<T>],
-) -> [T; 4] {
-    T::station_sums(velocity, stations)
+) -> NodeQuad<T> {
+    let velocity = ChordwiseVelocity {
+        along_0: velocity.first,
+        along_r: velocity.second,
+        across_0: velocity.third,
+        across_r: velocity.fourth,
+    };
+    let [first, second, third, fourth] = T::station_sums(&velocity, stations);
+    NodeQuad {
+        first,
+        second,
+        third,
+        fourth,
+    }
 }
 
 /// The stroke-averaged force and moment of both wings (N, N m): the
 /// weighted sum of [`wing_forces`] over the phase nodes `nodes` (kinematics
-/// and weight) with their `frames` for this step, in one loop. The moment
-/// arm of the hinge is applied once to the sums (`M = z_h X - x_h Z +
-/// Σ w sin(phi) Σ r F_n`), and `1/2 rho` twice (two wings) at the end.
+/// and weight) with their `frames` for this step, in one loop. The moment arm of the hinge is applied once to the sums
+/// (`M = z_h X - x_h Z + Σ w sin(phi) Σ r F_n`), and `1/2 rho` twice (two
+/// wings) at the end.
 #[inline]
 pub fn averaged_wing_forces<T: Real>(
     span: &Span<T>,
@@ -720,23 +742,34 @@ pub fn averaged_wing_forces<T: Real>(
     // As ChordwiseVelocity::new, with the node-independent parts hoisted.
     let in_plane = hinge_u * cos_b + hinge_w * sin_b;
     let normal_0 = hinge_u * sin_b - hinge_w * cos_b;
-    let (mut force_x, mut force_z, mut moment_r) = (T::zero(), T::zero(), T::zero());
+    // Per node, the chord-frame sums in (t, n) (as in wing_forces), weighted;
+    // the stroke plane's rotation into S is the same for every node.
+    let (mut tangential, mut normal_sum, mut moment_r) = (T::zero(), T::zero(), T::zero());
     for ((phase, weight), frame) in nodes.iter().zip(frames) {
         let tangential_0 = frame.cos_stroke * in_plane;
         let tangential_r = stroke.rate_amplitude_rad_s * phase.sin_phase;
         let normal_r = motion.q_rad_s * frame.sin_stroke;
         let (s, c) = (phase.sin_pitch, phase.cos_pitch);
-        let velocity = ChordwiseVelocity {
-            along_0: tangential_0 * c + normal_0 * s,
-            along_r: tangential_r * c + normal_r * s,
-            across_0: tangential_0 * s - normal_0 * c,
-            across_r: tangential_r * s - normal_r * c,
+        let velocity = NodeQuad {
+            first: tangential_0 * c + normal_0 * s,
+            second: tangential_r * c + normal_r * s,
+            third: tangential_0 * s - normal_0 * c,
+            fourth: tangential_r * s - normal_r * c,
         };
-        let [chord, normal, chord_r, normal_r] = station_sums_outlined(&velocity, span.stations());
-        force_x += *weight * (frame.x_per_chord * chord + frame.x_per_normal * normal);
-        force_z += *weight * (frame.z_per_chord * chord + frame.z_per_normal * normal);
-        moment_r += *weight * (frame.sin_stroke * (chord_r * s + normal_r * c));
+        let NodeQuad {
+            first: chord,
+            second: normal,
+            third: chord_r,
+            fourth: normal_r,
+        } = station_sums_outlined(velocity, span.stations());
+        // e_c = (cos eta, sin eta) and e_p = (-sin eta, cos eta) in (t, n).
+        tangential += frame.weighted_cos_stroke * (chord * c - normal * s);
+        normal_sum += *weight * (chord * s + normal * c);
+        moment_r += frame.weighted_sin_stroke * (chord_r * s + normal_r * c);
     }
+    // (t, n) to S: e_t -> cos(phi) (cos b, sin b), n -> (sin b, -cos b).
+    let force_x = tangential * cos_b + normal_sum * sin_b;
+    let force_z = tangential * sin_b - normal_sum * cos_b;
     let k = geometry.air_density_kg_m3;
     Forces {
         x_n: k * force_x,
@@ -897,9 +930,7 @@ mod tests {
             .collect();
         let frames: std::vec::Vec<_> = nodes
             .iter()
-            .map(|(phase, _)| {
-                NodeFrame::new(&geometry.plane, phase, stroke.sin_cos(phase.cos_phase))
-            })
+            .map(|(phase, weight)| NodeFrame::new(*weight, stroke.sin_cos(phase.cos_phase)))
             .collect();
         let motion = AirRelativeMotion {
             u_m_s: 0.3,

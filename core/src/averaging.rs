@@ -109,27 +109,130 @@ pub const MAX_TABLED_PHASES: usize = 32;
 /// The control-independent wing kinematics and the weight of every phase
 /// node, computed once at model construction (empty for rules longer than
 /// [`MAX_TABLED_PHASES`], which evaluate as they go).
+///
+/// The rules' nodes come in mirrored pairs `psi` and `2 pi - psi` (the
+/// Gauss rule on both half-strokes, and the uniform rule), whose stroke
+/// angles `phi_off - Phi cos(psi)` are equal: the later node of a pair takes
+/// `(sin psi, cos psi) = (-sin psi', cos psi')` from the earlier one `psi'`
+/// (the same values to rounding: within 16 eps of its own, tested) and is
+/// marked as its twin, so a step evaluates the stroke angle's sine and
+/// cosine once per pair.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PhaseTable<T> {
     entries: Vec<(PhaseKinematics<T>, T), MAX_TABLED_PHASES>,
+    stroke_twins: Vec<u8, MAX_TABLED_PHASES>,
 }
 
 impl<T: Real> PhaseTable<T> {
     /// The table of `nodes` for the pitch waveform `wave`.
     pub fn new(nodes: &PhaseNodes<T>, wave: &PitchWave<T>) -> Self {
-        let mut entries = Vec::new();
+        let mut table: PhaseTable<T> = PhaseTable {
+            entries: Vec::new(),
+            stroke_twins: Vec::new(),
+        };
         if nodes.len() <= MAX_TABLED_PHASES {
+            // Nodes closer to a mirror image than this are the rule's pairs
+            // (their phases rounded apart), not distinct nodes.
+            let tolerance = T::of(16.0) * T::eps();
             nodes.for_each(|psi, weight| {
-                // Cannot fail: the length was checked.
-                let _ = entries.push((PhaseKinematics::new(wave, psi), weight));
+                let (sin_phase, cos_phase) = crate::fastmath::sin_cos(psi);
+                let index = table.entries.len();
+                let mirror = table.entries.iter().position(|(earlier, _)| {
+                    nalgebra::ComplexField::abs(earlier.sin_phase + sin_phase) <= tolerance
+                        && nalgebra::ComplexField::abs(earlier.cos_phase - cos_phase) <= tolerance
+                });
+                let (kinematics, twin) = match mirror.and_then(|j| Some((j, table.entries.get(j)?)))
+                {
+                    Some((j, (earlier, _))) => (
+                        PhaseKinematics::from_sin_cos(wave, -earlier.sin_phase, earlier.cos_phase),
+                        j,
+                    ),
+                    None => (
+                        PhaseKinematics::from_sin_cos(wave, sin_phase, cos_phase),
+                        index,
+                    ),
+                };
+                // Cannot fail: the length was checked, and indices are
+                // below MAX_TABLED_PHASES.
+                let _ = table.entries.push((kinematics, weight));
+                let _ = table
+                    .stroke_twins
+                    .push(u8::try_from(twin).unwrap_or(u8::MAX));
             });
         }
-        PhaseTable { entries }
+        table
     }
 
     /// `(kinematics, weight)` per node in rule order; empty if not tabled.
     #[inline]
     pub fn entries(&self) -> &[(PhaseKinematics<T>, T)] {
         &self.entries
+    }
+
+    /// Per node, the index of the earlier node with the same stroke angle
+    /// (the same `cos psi`, to the bit), or the node's own index.
+    #[inline]
+    pub fn stroke_twins(&self) -> &[u8] {
+        &self.stroke_twins
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::{Params, PhaseRule};
+    extern crate std;
+
+    fn twins_and_their_accuracy<T: Real>(rule: PhaseRule) -> (usize, f64) {
+        let wave = PitchWave::new(&Params::<T>::drosophila().wing_pitch);
+        let nodes = PhaseNodes::<T>::new(rule).unwrap();
+        let table = PhaseTable::new(&nodes, &wave);
+        let mut psis = std::vec::Vec::new();
+        nodes.for_each(|psi, _| psis.push(psi));
+        let mut twins = 0;
+        let mut worst = 0.0f64;
+        for (k, (&twin, (kinematics, _))) in
+            table.stroke_twins().iter().zip(table.entries()).enumerate()
+        {
+            let twin = usize::from(twin);
+            assert!(twin <= k);
+            if twin < k {
+                twins += 1;
+                let earlier = &table.entries()[twin].0;
+                assert_eq!(
+                    kinematics.cos_phase.to_f64().to_bits(),
+                    earlier.cos_phase.to_f64().to_bits()
+                );
+            }
+            // Against the node's own kinematics, in units of eps (both
+            // carry the fast sine's few units of error).
+            let direct = PhaseKinematics::new(&wave, psis[k]);
+            for (a, b) in [
+                (kinematics.sin_phase, direct.sin_phase),
+                (kinematics.cos_phase, direct.cos_phase),
+                (kinematics.sin_pitch, direct.sin_pitch),
+                (kinematics.cos_pitch, direct.cos_pitch),
+            ] {
+                worst = worst.max((a - b).to_f64().abs() / T::eps().to_f64());
+            }
+        }
+        (twins, worst)
+    }
+
+    #[test]
+    fn mirrored_nodes_share_their_stroke_angle_within_rounding() {
+        for (rule, pairs) in [
+            (PhaseRule::FIRMWARE, 10),
+            (PhaseRule::ANALYSIS, 16),
+            (PhaseRule::Uniform { points: 24 }, 11),
+            (PhaseRule::Uniform { points: 7 }, 3),
+        ] {
+            let (twins, worst) = twins_and_their_accuracy::<f32>(rule);
+            assert_eq!(twins, pairs, "f32 {rule:?}");
+            assert!(worst <= 16.0, "f32 {rule:?}: {worst} eps");
+            let (twins, worst) = twins_and_their_accuracy::<f64>(rule);
+            assert_eq!(twins, pairs, "f64 {rule:?}");
+            assert!(worst <= 16.0, "f64 {rule:?}: {worst} eps");
+        }
     }
 }

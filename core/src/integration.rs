@@ -180,7 +180,7 @@ fn averaged_rk4<T: Real>(
     dt: T,
 ) -> State<T> {
     let mut frames = crate::model::FramesAtNodes::new();
-    match model.frames_at_nodes(&inputs.controls, geometry, &mut frames) {
+    match model.frames_at_nodes(&inputs.controls, &mut frames) {
         Some(stroke) => rk4(state, dt, |_, s| {
             let sin_cos_theta = crate::fastmath::sin_cos(s.theta_rad);
             let aero = model.averaged_forces_for_frames(

@@ -238,7 +238,7 @@ impl<T: Real> Model<T> {
         geometry: &WingGeometry<T>,
     ) -> (Inflow<T>, Forces<T>) {
         let mut frames = FramesAtNodes::new();
-        let stroke = self.frames_at_nodes(&inputs.controls, geometry, &mut frames);
+        let stroke = self.frames_at_nodes(&inputs.controls, &mut frames);
         self.solve_inflow_with(
             state,
             inputs,
@@ -308,7 +308,6 @@ impl<T: Real> Model<T> {
     pub(crate) fn frames_at_nodes(
         &self,
         controls: &Controls<T>,
-        geometry: &WingGeometry<T>,
         frames: &mut FramesAtNodes<T>,
     ) -> Option<StrokeKinematics<T>> {
         let entries = self.phase_table.entries();
@@ -317,11 +316,14 @@ impl<T: Real> Model<T> {
             return None;
         }
         let stroke = StrokeKinematics::new(controls);
-        for (phase, _) in entries {
-            let sin_cos_stroke = stroke.sin_cos(phase.cos_phase);
-            frames
-                .push(NodeFrame::new(&geometry.plane, phase, sin_cos_stroke))
-                .ok()?;
+        let twins = self.phase_table.stroke_twins();
+        for ((phase, weight), twin) in entries.iter().zip(twins) {
+            // A mirrored node's stroke angle is its twin's, to the bit.
+            let sin_cos_stroke = match frames.get(usize::from(*twin)) {
+                Some(earlier) => (earlier.sin_stroke, earlier.cos_stroke),
+                None => stroke.sin_cos(phase.cos_phase),
+            };
+            frames.push(NodeFrame::new(*weight, sin_cos_stroke)).ok()?;
         }
         Some(stroke)
     }
@@ -359,7 +361,7 @@ impl<T: Real> Model<T> {
     pub fn averaged_forces(&self, state: &State<T>, inputs: &Inputs<T>) -> Forces<T> {
         let geometry = self.geometry(&inputs.controls);
         let mut frames = FramesAtNodes::new();
-        if let Some(stroke) = self.frames_at_nodes(&inputs.controls, &geometry, &mut frames) {
+        if let Some(stroke) = self.frames_at_nodes(&inputs.controls, &mut frames) {
             let sin_cos_theta = crate::fastmath::sin_cos(state.theta_rad);
             return self.averaged_forces_for_frames(
                 state,

@@ -698,26 +698,59 @@ struct NodeQuad<T> {
 /// Σ r F_c, Σ r F_p)`, as a function of its own: the element kernel then
 /// has every FPU register to itself instead of sharing them with the loop
 /// over phase nodes (inlined, the Cortex-M4F spills: measured 25-40 % more
-/// instructions per averaged step). `extern "C"` for the register passing
-/// of [`NodeQuad`]; only Rust calls it.
+/// instructions per averaged step). On 32-bit ARM `extern "C"`, for the
+/// register passing of [`NodeQuad`] (only Rust calls it).
+#[cfg(target_arch = "arm")]
 #[allow(improper_ctypes_definitions)]
 #[inline(never)]
 extern "C" fn station_sums_outlined<T: Real>(
     velocity: NodeQuad<T>,
     stations: &[Station<T>],
 ) -> NodeQuad<T> {
-    let velocity = ChordwiseVelocity {
-        along_0: velocity.first,
-        along_r: velocity.second,
-        across_0: velocity.third,
-        across_r: velocity.fourth,
-    };
-    let [first, second, third, fourth] = T::station_sums(&velocity, stations);
+    let [first, second, third, fourth] = T::station_sums(&velocity.into(), stations);
     NodeQuad {
         first,
         second,
         third,
         fourth,
+    }
+}
+
+/// Elsewhere by reference and by return slot (on x86-64 the register
+/// passing measured slower: four `f64` go through memory either way, and
+/// four `f32` would be split into pairs).
+#[cfg(not(target_arch = "arm"))]
+#[inline(never)]
+fn station_sums_by_reference<T: Real>(
+    velocity: &ChordwiseVelocity<T>,
+    stations: &[Station<T>],
+) -> [T; 4] {
+    T::station_sums(velocity, stations)
+}
+
+/// The station sums of one node through the outlined kernel.
+#[inline(always)]
+fn station_sums_outlined_at<T: Real>(velocity: NodeQuad<T>, stations: &[Station<T>]) -> [T; 4] {
+    #[cfg(target_arch = "arm")]
+    {
+        let sums = station_sums_outlined(velocity, stations);
+        [sums.first, sums.second, sums.third, sums.fourth]
+    }
+    #[cfg(not(target_arch = "arm"))]
+    {
+        station_sums_by_reference(&velocity.into(), stations)
+    }
+}
+
+impl<T> From<NodeQuad<T>> for ChordwiseVelocity<T> {
+    #[inline(always)]
+    fn from(velocity: NodeQuad<T>) -> Self {
+        ChordwiseVelocity {
+            along_0: velocity.first,
+            along_r: velocity.second,
+            across_0: velocity.third,
+            across_r: velocity.fourth,
+        }
     }
 }
 
@@ -756,12 +789,8 @@ pub fn averaged_wing_forces<T: Real>(
             third: tangential_0 * s - normal_0 * c,
             fourth: tangential_r * s - normal_r * c,
         };
-        let NodeQuad {
-            first: chord,
-            second: normal,
-            third: chord_r,
-            fourth: normal_r,
-        } = station_sums_outlined(velocity, span.stations());
+        let [chord, normal, chord_r, normal_r] =
+            station_sums_outlined_at(velocity, span.stations());
         // e_c = (cos eta, sin eta) and e_p = (-sin eta, cos eta) in (t, n).
         tangential += frame.weighted_cos_stroke * (chord * c - normal * s);
         normal_sum += *weight * (chord * s + normal * c);

@@ -124,15 +124,32 @@ pub(crate) fn step<T: Real>(
     inputs: &Inputs<T>,
     dt: T,
 ) -> Result<(), StepError> {
+    step_with(model, fidelity, state, inputs, dt, None)
+}
+
+/// [`step`], with the averaged node frames from `cache` when given
+/// (behind [`Model::step_cached`]; the same result either way).
+pub(crate) fn step_with<T: Real>(
+    model: &Model<T>,
+    fidelity: Fidelity,
+    state: &mut State<T>,
+    inputs: &Inputs<T>,
+    dt: T,
+    cache: Option<&mut crate::model::NodeFrameCache<T>>,
+) -> Result<(), StepError> {
     check(state, inputs, dt)?;
     // Controls are constant over the step and the phase advances at the
     // constant rate 2 pi f, so the wing kinematics of each stage are known
     // in advance: three phases for the time-resolved model, and the phase
     // nodes (once for all four stages) for the averaged one.
     let geometry = model.geometry(&inputs.controls);
-    let mut next = match fidelity {
-        Fidelity::TimeResolved => time_resolved_rk4(model, state, inputs, &geometry, dt),
-        Fidelity::Averaged => averaged_rk4(model, state, inputs, &geometry, dt),
+    let mut next = match (fidelity, cache) {
+        (Fidelity::TimeResolved, _) => time_resolved_rk4(model, state, inputs, &geometry, dt),
+        (Fidelity::Averaged, None) => averaged_rk4(model, state, inputs, &geometry, dt),
+        (Fidelity::Averaged, Some(cache)) => {
+            let frames = model.cached_frames(&inputs.controls, cache);
+            averaged_rk4_with(model, state, inputs, &geometry, dt, frames)
+        }
     };
     next.phase_rad = wrap_phase(next.phase_rad);
     if !next.is_finite() {
@@ -169,8 +186,9 @@ fn time_resolved_rk4<T: Real>(
     })
 }
 
-/// The averaged model's RK4 step, in a frame of its own (its per-node
-/// cache need not burden the time-resolved step's stack).
+/// The averaged model's RK4 step with the node frames computed for it, in
+/// a frame of its own (the frames need not burden the time-resolved step's
+/// stack, nor a cached step's).
 #[inline(never)]
 fn averaged_rk4<T: Real>(
     model: &Model<T>,
@@ -180,20 +198,44 @@ fn averaged_rk4<T: Real>(
     dt: T,
 ) -> State<T> {
     let mut frames = crate::model::FramesAtNodes::new();
-    match model.frames_at_nodes(&inputs.controls, &mut frames) {
-        Some(stroke) => rk4(state, dt, |_, s| {
+    let stroke = model.frames_at_nodes(&inputs.controls, &mut frames);
+    averaged_rk4_with(
+        model,
+        state,
+        inputs,
+        geometry,
+        dt,
+        stroke.map(|stroke| (stroke, frames.as_slice())),
+    )
+}
+
+/// The averaged model's RK4 step with given node frames (`None`: rules too
+/// long to table, which evaluate as they go).
+#[inline(never)]
+fn averaged_rk4_with<T: Real>(
+    model: &Model<T>,
+    state: &State<T>,
+    inputs: &Inputs<T>,
+    geometry: &crate::aerodynamics::WingGeometry<T>,
+    dt: T,
+    frames: Option<(
+        crate::kinematics::StrokeKinematics<T>,
+        &[crate::aerodynamics::NodeFrame<T>],
+    )>,
+) -> State<T> {
+    match frames {
+        Some((stroke, frames)) => rk4(state, dt, |_, s| {
             let sin_cos_theta = crate::fastmath::sin_cos(s.theta_rad);
             let aero = model.averaged_forces_for_frames(
                 s,
                 inputs,
                 geometry,
                 &stroke,
-                &frames,
+                frames,
                 sin_cos_theta,
             );
             model.rates_with_forces_at(s, inputs, &aero, sin_cos_theta)
         }),
-        // Rules too long to cache (large uniform rules) evaluate as they go.
         None => rk4(state, dt, |_, s| model.rates(Fidelity::Averaged, s, inputs)),
     }
 }

@@ -36,6 +36,36 @@ pub const MAX_CACHED_PHASES: usize = crate::averaging::MAX_TABLED_PHASES;
 /// The step-long frames of every tabled phase node.
 pub(crate) type FramesAtNodes<T> = Vec<NodeFrame<T>, MAX_CACHED_PHASES>;
 
+/// The averaged model's node frames kept from one step to the next, for
+/// the controls they were computed for: they depend on the stroke amplitude
+/// and offset only (not on the state, the frequency or the stroke plane),
+/// so a run whose controls hold still computes them once. A step with the
+/// cache is bit for bit the step without it.
+#[derive(Clone, Debug, Default)]
+pub struct NodeFrameCache<T> {
+    /// The bits of `(Phi, phi_off)` the frames are for, if any.
+    key: Option<(u64, u64)>,
+    frames: FramesAtNodes<T>,
+}
+
+/// Derived data: two caches compare equal whatever they hold (a simulation
+/// steps the same with either).
+impl<T> PartialEq for NodeFrameCache<T> {
+    fn eq(&self, _other: &Self) -> bool {
+        true
+    }
+}
+
+impl<T: Real> NodeFrameCache<T> {
+    /// An empty cache (filled by the first step).
+    pub fn new() -> Self {
+        NodeFrameCache {
+            key: None,
+            frames: Vec::new(),
+        }
+    }
+}
+
 /// Which force model drives the body.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Fidelity {
@@ -328,6 +358,27 @@ impl<T: Real> Model<T> {
         Some(stroke)
     }
 
+    /// [`Self::frames_at_nodes`] through `cache`: recomputed only when the
+    /// stroke amplitude or offset differ (in any bit) from the cached ones.
+    pub(crate) fn cached_frames<'c>(
+        &self,
+        controls: &Controls<T>,
+        cache: &'c mut NodeFrameCache<T>,
+    ) -> Option<(StrokeKinematics<T>, &'c [NodeFrame<T>])> {
+        let key = (
+            controls.stroke_amplitude_rad.to_f64().to_bits(),
+            controls.stroke_offset_rad.to_f64().to_bits(),
+        );
+        if cache.key != Some(key) {
+            cache.key = None;
+            self.frames_at_nodes(controls, &mut cache.frames)?;
+            cache.key = Some(key);
+        }
+        // Empty frames are a rule too long to table (never cached).
+        (!cache.frames.is_empty())
+            .then(|| (StrokeKinematics::new(controls), cache.frames.as_slice()))
+    }
+
     /// Averaged force and moment from the phase table and the frames of
     /// [`Self::frames_at_nodes`], with `(sin theta, cos theta)` of `state`.
     #[inline]
@@ -455,6 +506,21 @@ impl<T: Real> Model<T> {
         crate::integration::check(state, inputs, dt)
     }
 
+    /// [`Self::step`] with the averaged model's node frames kept in `cache`
+    /// between steps (recomputed when the stroke amplitude or offset
+    /// change): the same result, to the bit.
+    #[inline]
+    pub fn step_cached(
+        &self,
+        fidelity: Fidelity,
+        state: &mut State<T>,
+        inputs: &Inputs<T>,
+        dt: T,
+        cache: &mut NodeFrameCache<T>,
+    ) -> Result<(), StepError> {
+        crate::integration::step_with(self, fidelity, state, inputs, dt, Some(cache))
+    }
+
     /// Advances `state` by one RK4 step of `dt` (s) under `fidelity`, with
     /// `inputs` held constant (docs/model.md §5, [`integration`](crate::integration)).
     /// On error the state is left untouched.
@@ -559,6 +625,53 @@ mod tests {
             let (computed, tabulated) = both_ways::<f64>(options);
             assert_eq!(Ok(computed), tabulated, "f64 {options:?}");
         }
+    }
+
+    fn cached_steps_equal_uncached_steps<T: Real>(phase: PhaseRule) {
+        let mut params = Params::<T>::drosophila();
+        params.options.phase = phase;
+        let model = Model::new(params).unwrap();
+        let hover = params.nominal_controls;
+        let mut cache = NodeFrameCache::new();
+        let mut cached = State {
+            q_rad_s: T::of(2.0),
+            u_m_s: T::of(0.05),
+            ..State::default()
+        };
+        let mut uncached = cached;
+        // Held, then each control changed (offset and amplitude change the
+        // frames; frequency and stroke plane do not), then back.
+        let changes: [fn(&mut Controls<T>); 6] = [
+            |_| {},
+            |_| {},
+            |c| c.stroke_offset_rad += T::of(0.01),
+            |c| c.stroke_amplitude_rad -= T::of(0.02),
+            |c| c.frequency_hz += T::of(3.0),
+            |c| c.stroke_plane_angle_rad += T::of(0.05),
+        ];
+        for (k, change) in changes.iter().chain(changes.iter().rev()).enumerate() {
+            let mut controls = hover;
+            change(&mut controls);
+            let inputs = Inputs::with_controls(controls);
+            let dt = T::of(1e-3);
+            model
+                .step_cached(Fidelity::Averaged, &mut cached, &inputs, dt, &mut cache)
+                .unwrap();
+            model
+                .step(Fidelity::Averaged, &mut uncached, &inputs, dt)
+                .unwrap();
+            for (a, b) in cached.to_array().iter().zip(uncached.to_array().iter()) {
+                assert_eq!(a.to_f64().to_bits(), b.to_f64().to_bits(), "step {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_step_with_cached_frames_is_the_step_without() {
+        cached_steps_equal_uncached_steps::<f32>(PhaseRule::FIRMWARE);
+        cached_steps_equal_uncached_steps::<f64>(PhaseRule::ANALYSIS);
+        // A rule too long to table evaluates as it goes, cache or not.
+        cached_steps_equal_uncached_steps::<f64>(PhaseRule::Uniform { points: 40 });
     }
 
     #[test]

@@ -19,7 +19,7 @@ use crate::body::{ExternalLoads, Gust, Inputs, State};
 use crate::haltere::{Haltere, HaltereConfig};
 use crate::integration::StepError;
 use crate::kinematics::Controls;
-use crate::model::{Fidelity, Model};
+use crate::model::{Fidelity, Model, NodeFrameCache};
 use crate::real::Real;
 use crate::trim::{Trim, TrimError};
 use crate::vocabulary::{
@@ -95,6 +95,8 @@ pub struct Simulation<T> {
     state: State<T>,
     time_s: T,
     internal_step_s: T,
+    /// The averaged model's node frames for the last step's controls.
+    frames: NodeFrameCache<T>,
 }
 
 impl<T: Real> Simulation<T> {
@@ -130,6 +132,7 @@ impl<T: Real> Simulation<T> {
             state: initial,
             time_s: T::zero(),
             internal_step_s,
+            frames: NodeFrameCache::new(),
         })
     }
 
@@ -262,7 +265,8 @@ impl<T: Real> Simulation<T> {
         }
         let before = self.state;
         let mut after = before;
-        self.model.step(self.fidelity, &mut after, &inputs, dt)?;
+        self.model
+            .step_cached(self.fidelity, &mut after, &inputs, dt, &mut self.frames)?;
         self.haltere.observe(self.fidelity, &before, &after, dt);
         self.state = after;
         self.time_s += dt;

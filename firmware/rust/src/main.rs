@@ -152,6 +152,35 @@ fn measure(
     Some(ticks_since(t0) / steps)
 }
 
+/// `Simulation::step` averaged with the haltere off: the controls hold
+/// still, so the node frames are computed once (cached) for all steps.
+#[inline(never)]
+fn simulation_without_haltere(out: &mut Out, model: &Model<f32>) -> Option<()> {
+    let mut sim = dipteran_core::Simulation::new(
+        model.clone(),
+        Fidelity::Averaged,
+        HaltereConfig::off(),
+        State {
+            q_rad_s: 1.0,
+            u_m_s: 0.05,
+            ..State::default()
+        },
+        1e-3,
+    )
+    .ok()?;
+    sim.step(&Default::default(), 1e-3).ok()?;
+    let t0 = SYST::get_current();
+    for _ in 0..20 {
+        sim.step(&Default::default(), 1e-3).ok()?;
+    }
+    writeln!(
+        out,
+        "# ticks_per_step simulation_averaged_no_haltere be3 {}",
+        ticks_since(t0) / 20
+    )
+    .ok()
+}
+
 #[inline(never)]
 fn bench(out: &mut Out) -> Option<()> {
     // One SysTick tick per 40 instructions under -icount shift=0 on
@@ -270,6 +299,7 @@ fn bench(out: &mut Out) -> Option<()> {
         ticks_since(t0) / 20
     )
     .ok()?;
+    simulation_without_haltere(out, sim.model())?;
     // The step's own stack, averaged and time-resolved (FIRMWARE options).
     let step_stack = step_stack_bytes(&mut sim)?;
     writeln!(out, "# step_stack_bytes averaged {step_stack}").ok()?;

@@ -1,13 +1,19 @@
 //! Speed of the core's hot paths: one force evaluation and one RK4 step of
 //! each fidelity, blade-element (8, 3 and 4 Gauss-Jacobi stations) and
-//! lumped, in `f32` and `f64`.
+//! lumped, in `f32` and `f64`, and the averaged step as a running
+//! `Simulation` takes it (node frames kept between steps), with and without
+//! the haltere loop.
 //!
 //! Run: `cargo bench -p dipteran-core --bench core` (criterion prints the
 //! median estimate of each; see README "Performance").
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
-use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
-use dipteran_core::{Fidelity, Inputs, Model, Params, Real, SpanModel, SpanRule, State};
+use criterion::{black_box, criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
+use dipteran_core::haltere::DROSOPHILA_RATE_GAIN_S;
+use dipteran_core::{
+    Disturbances, Fidelity, HaltereConfig, Inputs, Model, Params, Real, Simulation, SpanModel,
+    SpanRule, State,
+};
 
 fn setup<T: Real>(span: SpanModel) -> (Model<T>, Inputs<T>, State<T>) {
     let mut params = Params::<T>::drosophila();
@@ -90,6 +96,37 @@ fn bench_type<T: Real>(c: &mut Criterion, type_name: &str) {
                 s
             })
         });
+        // As a running simulation steps (the firmware's and the C ABI's
+        // use): the node frames kept between steps while the controls
+        // hold, and with the haltere loop commanding the stroke offset.
+        for (name, haltere) in [
+            ("simulation_no_haltere", HaltereConfig::off()),
+            (
+                "simulation_haltere",
+                HaltereConfig::pitch_rate(T::of(DROSOPHILA_RATE_GAIN_S)),
+            ),
+        ] {
+            let mut sim = Simulation::new(
+                model.clone(),
+                Fidelity::Averaged,
+                haltere,
+                state,
+                T::of(1e-3),
+            )
+            .unwrap();
+            sim.step(&Disturbances::default(), T::of(1e-3)).unwrap();
+            group.bench_function(BenchmarkId::new("rk4_step_averaged", name), |b| {
+                b.iter_batched_ref(
+                    || sim.clone(),
+                    |running| {
+                        running
+                            .step(black_box(&Disturbances::default()), T::of(1e-3))
+                            .unwrap()
+                    },
+                    BatchSize::SmallInput,
+                )
+            });
+        }
         group.finish();
     }
 }

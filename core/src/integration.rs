@@ -147,8 +147,7 @@ pub(crate) fn step_with<T: Real>(
         (Fidelity::TimeResolved, _) => time_resolved_rk4(model, state, inputs, &geometry, dt),
         (Fidelity::Averaged, None) => averaged_rk4(model, state, inputs, &geometry, dt),
         (Fidelity::Averaged, Some(cache)) => {
-            let frames = model.cached_frames(&inputs.controls, cache);
-            averaged_rk4_with(model, state, inputs, &geometry, dt, frames)
+            averaged_rk4_cached(model, state, inputs, &geometry, dt, cache)
         }
     };
     next.phase_rad = wrap_phase(next.phase_rad);
@@ -188,7 +187,7 @@ fn time_resolved_rk4<T: Real>(
 
 /// The averaged model's RK4 step with the node frames computed for it, in
 /// a frame of its own (the frames need not burden the time-resolved step's
-/// stack, nor a cached step's).
+/// stack).
 #[inline(never)]
 fn averaged_rk4<T: Real>(
     model: &Model<T>,
@@ -199,6 +198,28 @@ fn averaged_rk4<T: Real>(
 ) -> State<T> {
     let mut frames = crate::model::FramesAtNodes::new();
     let stroke = model.frames_at_nodes(&inputs.controls, &mut frames);
+    averaged_rk4_with(
+        model,
+        state,
+        inputs,
+        geometry,
+        dt,
+        stroke.map(|stroke| (stroke, frames.as_slice())),
+    )
+}
+
+/// [`averaged_rk4`] with the stroke angles at the nodes from `cache`.
+#[inline(never)]
+fn averaged_rk4_cached<T: Real>(
+    model: &Model<T>,
+    state: &State<T>,
+    inputs: &Inputs<T>,
+    geometry: &crate::aerodynamics::WingGeometry<T>,
+    dt: T,
+    cache: &mut crate::model::NodeFrameCache<T>,
+) -> State<T> {
+    let mut frames = crate::model::FramesAtNodes::new();
+    let stroke = model.frames_at_nodes_cached(&inputs.controls, cache, &mut frames);
     averaged_rk4_with(
         model,
         state,

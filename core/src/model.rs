@@ -36,16 +36,17 @@ pub const MAX_CACHED_PHASES: usize = crate::averaging::MAX_TABLED_PHASES;
 /// The step-long frames of every tabled phase node.
 pub(crate) type FramesAtNodes<T> = Vec<NodeFrame<T>, MAX_CACHED_PHASES>;
 
-/// The averaged model's node frames kept from one step to the next, for
-/// the controls they were computed for: they depend on the stroke amplitude
-/// and offset only (not on the state, the frequency or the stroke plane),
-/// so a run whose controls hold still computes them once. A step with the
-/// cache is bit for bit the step without it.
+/// The averaged model's stroke angles at the phase nodes, `(sin phi, cos
+/// phi)`, kept from one step to the next for the controls they were
+/// computed for: they depend on the stroke amplitude and offset only (not
+/// on the state, the frequency or the stroke plane), so a run whose
+/// controls hold still evaluates them once. A step with the cache is bit for
+/// bit the step without it.
 #[derive(Clone, Debug, Default)]
-pub struct NodeFrameCache<T> {
-    /// The bits of `(Phi, phi_off)` the frames are for, if any.
+pub(crate) struct NodeFrameCache<T> {
+    /// The bits of `(Phi, phi_off)` the angles are for, if any.
     key: Option<(u64, u64)>,
-    frames: FramesAtNodes<T>,
+    strokes: Vec<(T, T), MAX_CACHED_PHASES>,
 }
 
 /// Derived data: two caches compare equal whatever they hold (a simulation
@@ -58,10 +59,10 @@ impl<T> PartialEq for NodeFrameCache<T> {
 
 impl<T: Real> NodeFrameCache<T> {
     /// An empty cache (filled by the first step).
-    pub fn new() -> Self {
+    pub(crate) fn new() -> Self {
         NodeFrameCache {
             key: None,
-            frames: Vec::new(),
+            strokes: Vec::new(),
         }
     }
 }
@@ -358,25 +359,38 @@ impl<T: Real> Model<T> {
         Some(stroke)
     }
 
-    /// [`Self::frames_at_nodes`] through `cache`: recomputed only when the
-    /// stroke amplitude or offset differ (in any bit) from the cached ones.
-    pub(crate) fn cached_frames<'c>(
+    /// [`Self::frames_at_nodes`] with the stroke angles' sines and cosines
+    /// from `cache`, recomputed only when the stroke amplitude or offset
+    /// differ (in any bit) from the cached ones: the same frames, to the bit.
+    pub(crate) fn frames_at_nodes_cached(
         &self,
         controls: &Controls<T>,
-        cache: &'c mut NodeFrameCache<T>,
-    ) -> Option<(StrokeKinematics<T>, &'c [NodeFrame<T>])> {
+        cache: &mut NodeFrameCache<T>,
+        frames: &mut FramesAtNodes<T>,
+    ) -> Option<StrokeKinematics<T>> {
         let key = (
             controls.stroke_amplitude_rad.to_f64().to_bits(),
             controls.stroke_offset_rad.to_f64().to_bits(),
         );
         if cache.key != Some(key) {
-            cache.key = None;
-            self.frames_at_nodes(controls, &mut cache.frames)?;
+            let stroke = self.frames_at_nodes(controls, frames);
+            cache.strokes.clear();
+            for frame in frames.iter() {
+                // Cannot fail: the same capacity.
+                let _ = cache.strokes.push((frame.sin_stroke, frame.cos_stroke));
+            }
             cache.key = Some(key);
+            return stroke;
         }
-        // Empty frames are a rule too long to table (never cached).
-        (!cache.frames.is_empty())
-            .then(|| (StrokeKinematics::new(controls), cache.frames.as_slice()))
+        frames.clear();
+        let entries = self.phase_table.entries();
+        if entries.is_empty() {
+            return None;
+        }
+        for ((_, weight), sin_cos_stroke) in entries.iter().zip(&cache.strokes) {
+            frames.push(NodeFrame::new(*weight, *sin_cos_stroke)).ok()?;
+        }
+        Some(StrokeKinematics::new(controls))
     }
 
     /// Averaged force and moment from the phase table and the frames of
@@ -508,9 +522,9 @@ impl<T: Real> Model<T> {
 
     /// [`Self::step`] with the averaged model's node frames kept in `cache`
     /// between steps (recomputed when the stroke amplitude or offset
-    /// change): the same result, to the bit.
+    /// change): the same result, to the bit. One cache serves one model.
     #[inline]
-    pub fn step_cached(
+    pub(crate) fn step_cached(
         &self,
         fidelity: Fidelity,
         state: &mut State<T>,

@@ -36,6 +36,37 @@ pub const MAX_CACHED_PHASES: usize = crate::averaging::MAX_TABLED_PHASES;
 /// The step-long frames of every tabled phase node.
 pub(crate) type FramesAtNodes<T> = Vec<NodeFrame<T>, MAX_CACHED_PHASES>;
 
+/// The averaged model's stroke angles at the phase nodes, `(sin phi, cos
+/// phi)`, kept from one step to the next for the controls they were
+/// computed for: they depend on the stroke amplitude and offset only (not
+/// on the state, the frequency or the stroke plane), so a run whose
+/// controls hold still evaluates them once. A step with the cache is bit for
+/// bit the step without it.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct NodeFrameCache<T> {
+    /// The bits of `(Phi, phi_off)` the angles are for, if any.
+    key: Option<(u64, u64)>,
+    strokes: Vec<(T, T), MAX_CACHED_PHASES>,
+}
+
+/// Derived data: two caches compare equal whatever they hold (a simulation
+/// steps the same with either).
+impl<T> PartialEq for NodeFrameCache<T> {
+    fn eq(&self, _other: &Self) -> bool {
+        true
+    }
+}
+
+impl<T: Real> NodeFrameCache<T> {
+    /// An empty cache (filled by the first step).
+    pub(crate) fn new() -> Self {
+        NodeFrameCache {
+            key: None,
+            strokes: Vec::new(),
+        }
+    }
+}
+
 /// Which force model drives the body.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Fidelity {
@@ -238,7 +269,7 @@ impl<T: Real> Model<T> {
         geometry: &WingGeometry<T>,
     ) -> (Inflow<T>, Forces<T>) {
         let mut frames = FramesAtNodes::new();
-        let stroke = self.frames_at_nodes(&inputs.controls, geometry, &mut frames);
+        let stroke = self.frames_at_nodes(&inputs.controls, &mut frames);
         self.solve_inflow_with(
             state,
             inputs,
@@ -308,7 +339,6 @@ impl<T: Real> Model<T> {
     pub(crate) fn frames_at_nodes(
         &self,
         controls: &Controls<T>,
-        geometry: &WingGeometry<T>,
         frames: &mut FramesAtNodes<T>,
     ) -> Option<StrokeKinematics<T>> {
         let entries = self.phase_table.entries();
@@ -317,13 +347,50 @@ impl<T: Real> Model<T> {
             return None;
         }
         let stroke = StrokeKinematics::new(controls);
-        for (phase, _) in entries {
-            let sin_cos_stroke = stroke.sin_cos(phase.cos_phase);
-            frames
-                .push(NodeFrame::new(&geometry.plane, phase, sin_cos_stroke))
-                .ok()?;
+        let twins = self.phase_table.stroke_twins();
+        for ((phase, weight), twin) in entries.iter().zip(twins) {
+            // A mirrored node's stroke angle is its twin's, to the bit.
+            let sin_cos_stroke = match frames.get(usize::from(*twin)) {
+                Some(earlier) => (earlier.sin_stroke, earlier.cos_stroke),
+                None => stroke.sin_cos(phase.cos_phase),
+            };
+            frames.push(NodeFrame::new(*weight, sin_cos_stroke)).ok()?;
         }
         Some(stroke)
+    }
+
+    /// [`Self::frames_at_nodes`] with the stroke angles' sines and cosines
+    /// from `cache`, recomputed only when the stroke amplitude or offset
+    /// differ (in any bit) from the cached ones: the same frames, to the bit.
+    pub(crate) fn frames_at_nodes_cached(
+        &self,
+        controls: &Controls<T>,
+        cache: &mut NodeFrameCache<T>,
+        frames: &mut FramesAtNodes<T>,
+    ) -> Option<StrokeKinematics<T>> {
+        let key = (
+            controls.stroke_amplitude_rad.to_f64().to_bits(),
+            controls.stroke_offset_rad.to_f64().to_bits(),
+        );
+        if cache.key != Some(key) {
+            let stroke = self.frames_at_nodes(controls, frames);
+            cache.strokes.clear();
+            for frame in frames.iter() {
+                // Cannot fail: the same capacity.
+                let _ = cache.strokes.push((frame.sin_stroke, frame.cos_stroke));
+            }
+            cache.key = Some(key);
+            return stroke;
+        }
+        frames.clear();
+        let entries = self.phase_table.entries();
+        if entries.is_empty() {
+            return None;
+        }
+        for ((_, weight), sin_cos_stroke) in entries.iter().zip(&cache.strokes) {
+            frames.push(NodeFrame::new(*weight, *sin_cos_stroke)).ok()?;
+        }
+        Some(StrokeKinematics::new(controls))
     }
 
     /// Averaged force and moment from the phase table and the frames of
@@ -359,7 +426,7 @@ impl<T: Real> Model<T> {
     pub fn averaged_forces(&self, state: &State<T>, inputs: &Inputs<T>) -> Forces<T> {
         let geometry = self.geometry(&inputs.controls);
         let mut frames = FramesAtNodes::new();
-        if let Some(stroke) = self.frames_at_nodes(&inputs.controls, &geometry, &mut frames) {
+        if let Some(stroke) = self.frames_at_nodes(&inputs.controls, &mut frames) {
             let sin_cos_theta = crate::fastmath::sin_cos(state.theta_rad);
             return self.averaged_forces_for_frames(
                 state,
@@ -451,6 +518,21 @@ impl<T: Real> Model<T> {
     #[inline]
     pub fn check_step(&self, state: &State<T>, inputs: &Inputs<T>, dt: T) -> Result<(), StepError> {
         crate::integration::check(state, inputs, dt)
+    }
+
+    /// [`Self::step`] with the averaged model's node frames kept in `cache`
+    /// between steps (recomputed when the stroke amplitude or offset
+    /// change): the same result, to the bit. One cache serves one model.
+    #[inline]
+    pub(crate) fn step_cached(
+        &self,
+        fidelity: Fidelity,
+        state: &mut State<T>,
+        inputs: &Inputs<T>,
+        dt: T,
+        cache: &mut NodeFrameCache<T>,
+    ) -> Result<(), StepError> {
+        crate::integration::step_with(self, fidelity, state, inputs, dt, Some(cache))
     }
 
     /// Advances `state` by one RK4 step of `dt` (s) under `fidelity`, with
@@ -557,6 +639,53 @@ mod tests {
             let (computed, tabulated) = both_ways::<f64>(options);
             assert_eq!(Ok(computed), tabulated, "f64 {options:?}");
         }
+    }
+
+    fn cached_steps_equal_uncached_steps<T: Real>(phase: PhaseRule) {
+        let mut params = Params::<T>::drosophila();
+        params.options.phase = phase;
+        let model = Model::new(params).unwrap();
+        let hover = params.nominal_controls;
+        let mut cache = NodeFrameCache::new();
+        let mut cached = State {
+            q_rad_s: T::of(2.0),
+            u_m_s: T::of(0.05),
+            ..State::default()
+        };
+        let mut uncached = cached;
+        // Held, then each control changed (offset and amplitude change the
+        // frames; frequency and stroke plane do not), then back.
+        let changes: [fn(&mut Controls<T>); 6] = [
+            |_| {},
+            |_| {},
+            |c| c.stroke_offset_rad += T::of(0.01),
+            |c| c.stroke_amplitude_rad -= T::of(0.02),
+            |c| c.frequency_hz += T::of(3.0),
+            |c| c.stroke_plane_angle_rad += T::of(0.05),
+        ];
+        for (k, change) in changes.iter().chain(changes.iter().rev()).enumerate() {
+            let mut controls = hover;
+            change(&mut controls);
+            let inputs = Inputs::with_controls(controls);
+            let dt = T::of(1e-3);
+            model
+                .step_cached(Fidelity::Averaged, &mut cached, &inputs, dt, &mut cache)
+                .unwrap();
+            model
+                .step(Fidelity::Averaged, &mut uncached, &inputs, dt)
+                .unwrap();
+            for (a, b) in cached.to_array().iter().zip(uncached.to_array().iter()) {
+                assert_eq!(a.to_f64().to_bits(), b.to_f64().to_bits(), "step {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_step_with_cached_frames_is_the_step_without() {
+        cached_steps_equal_uncached_steps::<f32>(PhaseRule::FIRMWARE);
+        cached_steps_equal_uncached_steps::<f64>(PhaseRule::ANALYSIS);
+        // A rule too long to table evaluates as it goes, cache or not.
+        cached_steps_equal_uncached_steps::<f64>(PhaseRule::Uniform { points: 40 });
     }
 
     #[test]

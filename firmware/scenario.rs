@@ -33,12 +33,31 @@ pub const TIME_RESOLVED_STEPS: u32 = 400;
 /// Time-resolved print interval (steps).
 pub const TIME_RESOLVED_EVERY: u32 = 40;
 
+/// Writes `n` in decimal, as `{}` would: `itoa` instead of `core::fmt`,
+/// whose machinery is a tenth of the firmware's flash.
+pub fn decimal(out: &mut impl Write, n: u32) -> core::fmt::Result {
+    out.write_str(itoa::Buffer::new().format(n))
+}
+
+/// Writes a space and the 16 lower-case hex digits of `v` widened to
+/// `f64` (as `" {:016x}"` of its bits would).
 fn hex<T: Real>(out: &mut impl Write, v: T) -> core::fmt::Result {
-    write!(out, " {:016x}", v.to_f64().to_bits())
+    let bits = v.to_f64().to_bits();
+    let mut text = [b' '; 17];
+    for (k, slot) in text.iter_mut().skip(1).enumerate() {
+        let nibble = (bits >> (60 - 4 * k)) & 0xf;
+        *slot = b"0123456789abcdef"
+            .get(nibble as usize)
+            .copied()
+            .unwrap_or(b'?');
+    }
+    out.write_str(core::str::from_utf8(&text).map_err(|_| core::fmt::Error)?)
 }
 
 fn state_line<T: Real>(out: &mut impl Write, tag: &str, k: u32, s: &State<T>) -> core::fmt::Result {
-    write!(out, "{tag} {k}")?;
+    out.write_str(tag)?;
+    out.write_str(" ")?;
+    decimal(out, k)?;
     for v in [
         s.u_m_s,
         s.w_m_s,
@@ -50,7 +69,7 @@ fn state_line<T: Real>(out: &mut impl Write, tag: &str, k: u32, s: &State<T>) ->
     ] {
         hex(out, v)?;
     }
-    writeln!(out)
+    out.write_str("\n")
 }
 
 /// Why the scenario stopped (the line says where).
@@ -88,30 +107,40 @@ fn scenario_model<T: Real>() -> Result<Model<T>, ScenarioError> {
     Model::new_tabulated(params).map_err(|_| ScenarioError::Core("model"))
 }
 
+/// The scenario's haltere loop: pitch-rate feedback of [`RATE_GAIN_S`].
+pub fn haltere<T: Real>() -> HaltereConfig<T> {
+    HaltereConfig::pitch_rate(T::of(RATE_GAIN_S))
+}
+
 /// Runs the scenario in `T`, printing to `out`.
 #[inline(never)]
 pub fn run<T: Real>(out: &mut impl Write) -> Result<(), ScenarioError> {
-    let haltere = HaltereConfig::pitch_rate(T::of(RATE_GAIN_S));
+    let haltere = haltere::<T>();
     // Each part in its own frame, each building its own model: a model is
     // most of a microcontroller's stack, and it need not hold two at once.
     let trim = trim_and_modes(out, haltere)?;
     averaged_run(out, &trim, haltere)?;
     time_resolved_run(out, &trim, haltere)?;
-    writeln!(out, "end")?;
+    end(out)
+}
+
+/// The scenario's last line.
+pub fn end(out: &mut impl Write) -> Result<(), ScenarioError> {
+    out.write_str("end\n")?;
     Ok(())
 }
 
 /// Part 1 of the scenario: trim, and the eigenvalues of the linear model
 /// about it, open loop and with the (undelayed) haltere loop.
 #[inline(never)]
-fn trim_and_modes<T: Real>(
+pub fn trim_and_modes<T: Real>(
     out: &mut impl Write,
     haltere: HaltereConfig<T>,
 ) -> Result<dipteran_core::Trim<T>, ScenarioError> {
     let model = scenario_model::<T>()?;
     let trim = model.trim().map_err(|_| ScenarioError::Core("trim"))?;
     let c = &trim.controls;
-    write!(out, "trim")?;
+    out.write_str("trim")?;
     for v in [
         c.frequency_hz,
         c.stroke_amplitude_rad,
@@ -121,18 +150,18 @@ fn trim_and_modes<T: Real>(
     ] {
         hex(out, v)?;
     }
-    writeln!(out)?;
+    out.write_str("\n")?;
     let linear = LinearModel::of(&model, &trim);
     for (tag, config) in [("eig", HaltereConfig::off()), ("eigh", haltere)] {
         let modes = linear
             .closed_loop_modes(&config)
             .map_err(|_| ScenarioError::Core("modes"))?;
-        write!(out, "{tag}")?;
+        out.write_str(tag)?;
         for z in modes.eigenvalues.iter() {
             hex(out, z.re)?;
             hex(out, z.im)?;
         }
-        writeln!(out)?;
+        out.write_str("\n")?;
     }
     Ok(trim)
 }
@@ -140,7 +169,7 @@ fn trim_and_modes<T: Real>(
 /// Part 2 of the scenario: the averaged model at 1 kHz, about the trim of
 /// part 1 (what `Simulation::new` would compute again).
 #[inline(never)]
-fn averaged_run<T: Real>(
+pub fn averaged_run<T: Real>(
     out: &mut impl Write,
     trim: &dipteran_core::Trim<T>,
     haltere: HaltereConfig<T>,
@@ -171,7 +200,7 @@ fn averaged_run<T: Real>(
 
 /// Part 3 of the scenario: the time-resolved model, 40 steps per wingbeat.
 #[inline(never)]
-fn time_resolved_run<T: Real>(
+pub fn time_resolved_run<T: Real>(
     out: &mut impl Write,
     trim: &dipteran_core::Trim<T>,
     haltere: HaltereConfig<T>,

@@ -32,6 +32,7 @@ struct Out {
 }
 
 impl Out {
+    #[inline(never)]
     fn flush(&mut self) {
         if let (Some(host), Some(bytes)) = (self.host.as_mut(), self.buffer.get(..self.len)) {
             let _ = host.write_all(bytes);
@@ -40,7 +41,30 @@ impl Out {
     }
 }
 
+impl Out {
+    /// Appends `text` (a line goes out at its `\n`).
+    #[inline(never)]
+    fn text(&mut self, text: &str) -> &mut Self {
+        let _ = self.write_str(text);
+        self
+    }
+
+    /// Appends `n` in decimal (as `{}` would, without `core::fmt`).
+    #[inline(never)]
+    fn number(&mut self, n: u32) -> &mut Self {
+        let _ = scenario::decimal(self, n);
+        self
+    }
+
+    /// Appends a `usize` in decimal (a stack depth: far below `u32::MAX`).
+    fn size(&mut self, n: usize) -> &mut Self {
+        self.number(u32::try_from(n).unwrap_or(u32::MAX))
+    }
+}
+
 impl Write for Out {
+    // One copy: the output is not on any measured path.
+    #[inline(never)]
     fn write_str(&mut self, s: &str) -> core::fmt::Result {
         for &b in s.as_bytes() {
             if let Some(slot) = self.buffer.get_mut(self.len) {
@@ -160,12 +184,11 @@ fn bench(out: &mut Out) -> Option<()> {
     let t0 = SYST::get_current();
     known_loop(n);
     let ticks = ticks_since(t0);
-    writeln!(
-        out,
-        "# calibration {} instructions {ticks} ticks",
-        2 * n + 3
-    )
-    .ok()?;
+    out.text("# calibration ")
+        .number(2 * n + 3)
+        .text(" instructions ")
+        .number(ticks)
+        .text(" ticks\n");
     for (name, span) in [
         (
             "be8",
@@ -196,10 +219,18 @@ fn bench(out: &mut Out) -> Option<()> {
             ..State::default()
         };
         let averaged = measure(&model, Fidelity::Averaged, &inputs, perturbed, 1e-3, 20)?;
-        writeln!(out, "# ticks_per_step averaged {name} {averaged}").ok()?;
+        out.text("# ticks_per_step averaged ")
+            .text(name)
+            .text(" ")
+            .number(averaged)
+            .text("\n");
         let dt = 1.0 / (40.0 * trim.controls.frequency_hz);
         let flapping = measure(&model, Fidelity::TimeResolved, &inputs, perturbed, dt, 200)?;
-        writeln!(out, "# ticks_per_step time_resolved {name} {flapping}").ok()?;
+        out.text("# ticks_per_step time_resolved ")
+            .text(name)
+            .text(" ")
+            .number(flapping)
+            .text("\n");
     }
     // Where a step's instructions go: the pieces, per call.
     {
@@ -220,7 +251,13 @@ fn bench(out: &mut Out) -> Option<()> {
             for k in 0..n {
                 f(black_box(0.0613 * k as f32 + 0.01));
             }
-            writeln!(out, "# ticks_per_call {name} {}", ticks_since(t0) * 100 / n).ok()
+            let ticks_x100 = ticks_since(t0) * 100 / n;
+            out.text("# ticks_per_call ")
+                .text(name)
+                .text(" ")
+                .number(ticks_x100)
+                .text("\n");
+            Some(())
         };
         per_call(out, "averaged_forces_be8_x100", &mut |_| {
             black_box(model.averaged_forces(black_box(&state), &inputs));
@@ -264,16 +301,17 @@ fn bench(out: &mut Out) -> Option<()> {
     for _ in 0..20 {
         sim.step(&Default::default(), 1e-3).ok()?;
     }
-    writeln!(
-        out,
-        "# ticks_per_step simulation_averaged_haltere be3 {}",
-        ticks_since(t0) / 20
-    )
-    .ok()?;
+    let ticks = ticks_since(t0);
+    out.text("# ticks_per_step simulation_averaged_haltere be3 ")
+        .number(ticks / 20)
+        .text("\n");
     // The step's own stack, averaged and time-resolved (FIRMWARE options).
     let step_stack = step_stack_bytes(&mut sim)?;
-    writeln!(out, "# step_stack_bytes averaged {step_stack}").ok()?;
-    let model = sim.model().clone();
+    out.text("# step_stack_bytes averaged ")
+        .size(step_stack)
+        .text("\n");
+    // A second model of the same parameters (cheaper in flash than a clone).
+    let model = Model::new_tabulated(*sim.model().params()).ok()?;
     let dt = 1.0 / (40.0 * sim.trim().controls.frequency_hz);
     let mut flapping = dipteran_core::Simulation::new(
         model,
@@ -284,7 +322,9 @@ fn bench(out: &mut Out) -> Option<()> {
     )
     .ok()?;
     let step_stack = step_stack_bytes(&mut flapping)?;
-    writeln!(out, "# step_stack_bytes time_resolved {step_stack}").ok()?;
+    out.text("# step_stack_bytes time_resolved ")
+        .size(step_stack)
+        .text("\n");
     Some(())
 }
 
@@ -306,22 +346,22 @@ fn main() -> ! {
     } else {
         ok = false;
     }
-    let _ = writeln!(out, "# f32");
+    out.text("# f32\n");
     if let Err(e) = scenario::run::<f32>(&mut out) {
-        let _ = writeln!(out, "# scenario failed: {}", e.message());
+        out.text("# scenario failed: ").text(e.message()).text("\n");
         ok = false;
     }
     // Before the benchmark, which repaints the stack to measure one step.
-    let _ = writeln!(
-        out,
-        "# stack_high_water_scenario_bytes {}",
-        stack_high_water()
-    );
+    out.text("# stack_high_water_scenario_bytes ")
+        .size(stack_high_water())
+        .text("\n");
     if bench(&mut out).is_none() {
-        let _ = writeln!(out, "# benchmark failed");
+        out.text("# benchmark failed\n");
         ok = false;
     }
-    let _ = writeln!(out, "# stack_high_water_bytes {}", stack_high_water());
+    out.text("# stack_high_water_bytes ")
+        .size(stack_high_water())
+        .text("\n");
     out.flush();
     debug::exit(if ok {
         debug::EXIT_SUCCESS

@@ -41,6 +41,7 @@ pub fn decimal(out: &mut impl Write, n: u32) -> core::fmt::Result {
 
 /// Writes a space and the 16 lower-case hex digits of `v` widened to
 /// `f64` (as `" {:016x}"` of its bits would).
+#[inline(never)]
 fn hex<T: Real>(out: &mut impl Write, v: T) -> core::fmt::Result {
     let bits = v.to_f64().to_bits();
     let mut text = [b' '; 17];
@@ -174,11 +175,21 @@ pub fn averaged_run<T: Real>(
     trim: &dipteran_core::Trim<T>,
     haltere: HaltereConfig<T>,
 ) -> Result<(), ScenarioError> {
+    let mut sim = averaged_simulation(trim, haltere)?;
+    averaged_steps(out, &mut sim)
+}
+
+/// The simulation part 2 flies, from `q = 1 rad/s` (firmware may keep it
+/// in static memory: building it takes a second model's worth of stack).
+pub fn averaged_simulation<T: Real>(
+    trim: &dipteran_core::Trim<T>,
+    haltere: HaltereConfig<T>,
+) -> Result<Simulation<T>, ScenarioError> {
     let initial = State {
         q_rad_s: T::one(),
         ..State::default()
     };
-    let mut sim = Simulation::with_trim(
+    Simulation::with_trim(
         scenario_model::<T>()?,
         *trim,
         Fidelity::Averaged,
@@ -186,7 +197,15 @@ pub fn averaged_run<T: Real>(
         initial,
         T::of(1e-3),
     )
-    .map_err(|_| ScenarioError::Core("averaged init"))?;
+    .map_err(|_| ScenarioError::Core("averaged init"))
+}
+
+/// The steps and lines of part 2, on the simulation of
+/// [`averaged_simulation`].
+pub fn averaged_steps<T: Real>(
+    out: &mut impl Write,
+    sim: &mut Simulation<T>,
+) -> Result<(), ScenarioError> {
     let none = Default::default();
     for k in 1..=AVERAGED_STEPS {
         sim.step(&none, sim.internal_step_s())
@@ -205,10 +224,22 @@ pub fn time_resolved_run<T: Real>(
     trim: &dipteran_core::Trim<T>,
     haltere: HaltereConfig<T>,
 ) -> Result<(), ScenarioError> {
+    time_resolved_flight(out, scenario_model::<T>()?, trim, haltere)
+}
+
+/// Part 3 with a model built by the caller. Not inlined: the simulation is
+/// not yet on the stack while the model is built.
+#[inline(never)]
+fn time_resolved_flight<T: Real>(
+    out: &mut impl Write,
+    model: Model<T>,
+    trim: &dipteran_core::Trim<T>,
+    haltere: HaltereConfig<T>,
+) -> Result<(), ScenarioError> {
     let none = Default::default();
     let dt = T::one() / (T::of(f64::from(STEPS_PER_BEAT)) * trim.controls.frequency_hz);
     let mut sim = Simulation::with_trim(
-        scenario_model::<T>()?,
+        model,
         *trim,
         Fidelity::TimeResolved,
         haltere,

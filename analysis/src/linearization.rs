@@ -271,6 +271,9 @@ impl<T: Real> References<T> {
 
 /// Central differences of the averaged rates and forces of `model` about
 /// hover at `trim.controls`: `(A, B, derivatives)`.
+// Cold analysis code: one out-of-line copy (an inlined, unrolled copy per
+// caller costs a microcontroller kilobytes of flash).
+#[inline(never)]
 fn differences<T: Real>(
     model: &Model<T>,
     trim: &Trim<T>,

@@ -389,6 +389,9 @@ impl<T: Real> LinearModel<T> {
 }
 
 /// The modes of any 4×4 `a`, with times in wingbeats of `wingbeat_s` (s).
+// Cold analysis code: one out-of-line copy (an inlined, unrolled copy per
+// caller costs a microcontroller kilobytes of flash).
+#[inline(never)]
 pub fn modes_of<T: Real>(a: &Matrix4<T>, wingbeat_s: T) -> Result<Modes<T>, ModesError> {
     let eigenvalues = eigenvalues(a)?;
     let mut modes = heapless::Vec::new();

@@ -21,13 +21,17 @@ use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
 use dipteran_core::{Fidelity, HaltereConfig, Inputs, Model, Params, PhaseRule, SpanModel, State};
 
+// The firmware runs the scenario's parts itself (`run_scenario`), not
+// `scenario::run`.
+#[allow(dead_code)]
 #[path = "../../scenario.rs"]
 mod scenario;
 
-/// A line-buffered semihosting writer (one host call per line).
+/// A line-buffered semihosting writer (one host call per line). The
+/// buffer is static: the scenario's deepest step runs below `main`'s frame.
 struct Out {
     host: Option<hio::HostStream>,
-    buffer: [u8; 256],
+    buffer: &'static mut [u8],
     len: usize,
 }
 
@@ -328,15 +332,40 @@ fn bench(out: &mut Out) -> Option<()> {
     Some(())
 }
 
+/// The reference scenario, as `scenario::run` prints it, with the averaged
+/// run's simulation in static memory: built in a frame of its own that
+/// returns before the steps, it then takes no stack while they run.
+fn run_scenario(out: &mut Out) -> Result<(), scenario::ScenarioError> {
+    let haltere = scenario::haltere::<f32>();
+    let trim = scenario::trim_and_modes(out, haltere)?;
+    scenario::averaged_steps(out, static_averaged_simulation(&trim)?)?;
+    scenario::time_resolved_run(out, &trim, haltere)?;
+    scenario::end(out)
+}
+
+#[inline(never)]
+fn static_averaged_simulation(
+    trim: &dipteran_core::Trim<f32>,
+) -> Result<&'static mut dipteran_core::Simulation<f32>, scenario::ScenarioError> {
+    let sim = scenario::averaged_simulation(trim, scenario::haltere())?;
+    cortex_m::singleton!(: dipteran_core::Simulation<f32> = sim)
+        .ok_or(scenario::ScenarioError::Core("averaged init"))
+}
+
 #[entry]
 fn main() -> ! {
     paint_stack();
+    let buffer = cortex_m::singleton!(: [u8; 256] = [0; 256]);
+    let mut ok = buffer.is_some();
     let mut out = Out {
         host: hio::hstdout().ok(),
-        buffer: [0; 256],
+        buffer: match buffer {
+            Some(buffer) => buffer,
+            None => &mut [],
+        },
         len: 0,
     };
-    let mut ok = out.host.is_some();
+    ok &= out.host.is_some();
     if let Some(mut peripherals) = cortex_m::Peripherals::take() {
         let syst = &mut peripherals.SYST;
         syst.set_clock_source(SystClkSource::Core);
@@ -347,7 +376,7 @@ fn main() -> ! {
         ok = false;
     }
     out.text("# f32\n");
-    if let Err(e) = scenario::run::<f32>(&mut out) {
+    if let Err(e) = run_scenario(&mut out) {
         out.text("# scenario failed: ").text(e.message()).text("\n");
         ok = false;
     }

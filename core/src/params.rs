@@ -497,6 +497,8 @@ impl<T: Real> Params<T> {
 /// Checks a parameter's value against its descriptor's range: `NotFinite`,
 /// `NotPositive` (a range `(0, max]` and a value `<= 0`, for magnitudes: an
 /// angle is `OutOfRange`) or `OutOfRange`.
+// Set-up code called for every parameter: one out-of-line copy.
+#[inline(never)]
 fn in_range(value: Option<Value>, field: ParamField) -> Result<(), ParamError> {
     let range = field.range();
     let x = value.map_or(f64::NAN, Value::as_f64);

@@ -1220,16 +1220,81 @@ const fn out(
 /// The vocabulary, in [`FieldId`] order.
 pub static FIELDS: [Descriptor; 69] = TABLE;
 
-/// The range and dimension of every field, in [`FieldId`] order, apart from
-/// the names and texts: what validation needs, so that firmware that
-/// validates parameters does not link the descriptions.
-static LIMITS: [(Range, Dimension); 69] = {
-    let mut limits = [(Range::UNBOUNDED, Dimension::Dimensionless); 69];
+/// The range and dimension of every field, apart from the names and texts:
+/// what validation needs, so that firmware that validates parameters does
+/// not link the descriptions. Stored small (flash): each distinct range once
+/// in [`RANGES`], and per field, in [`FieldId`] order, the index of its
+/// range and its dimension.
+struct Limits {
+    range_index: [u8; 69],
+    dimension: [Dimension; 69],
+}
+
+impl Range {
+    /// Bit-for-bit equality (const; the table's bounds are never NaN).
+    const fn same_as(&self, other: &Range) -> bool {
+        self.min.to_bits() == other.min.to_bits()
+            && self.max.to_bits() == other.max.to_bits()
+            && self.min_exclusive == other.min_exclusive
+            && self.max_exclusive == other.max_exclusive
+    }
+}
+
+/// Where `TABLE[i]`'s range first occurs among the distinct ranges in table
+/// order, and how many distinct ranges precede `TABLE[i]` (when `i` is
+/// `TABLE.len()`: how many there are).
+#[allow(clippy::indexing_slicing)] // i, j < TABLE.len(), at compile time
+const fn distinct_position(i: usize) -> (usize, usize) {
+    let mut distinct = 0;
+    let mut j = 0;
+    while j < i && j < TABLE.len() {
+        // Is TABLE[j] the first of its range?
+        let mut k = 0;
+        while k < j && !TABLE[k].range.same_as(&TABLE[j].range) {
+            k += 1;
+        }
+        if k == j {
+            if i < TABLE.len() && TABLE[j].range.same_as(&TABLE[i].range) {
+                return (distinct, distinct);
+            }
+            distinct += 1;
+        }
+        j += 1;
+    }
+    (distinct, distinct)
+}
+
+/// The number of distinct ranges in the vocabulary.
+const DISTINCT_RANGES: usize = distinct_position(TABLE.len()).1;
+
+/// Each distinct range of the vocabulary once, in table order.
+static RANGES: [Range; DISTINCT_RANGES] = {
+    let mut ranges = [Range::UNBOUNDED; DISTINCT_RANGES];
     let mut i = 0;
-    while i < limits.len() {
-        #[allow(clippy::indexing_slicing)] // i < 68 = TABLE.len(), checked at compile time
+    while i < TABLE.len() {
+        let (at, _) = distinct_position(i);
+        #[allow(clippy::indexing_slicing)] // i < TABLE.len(); at < DISTINCT_RANGES
         {
-            limits[i] = (TABLE[i].range, TABLE[i].dimension);
+            ranges[at] = TABLE[i].range;
+        }
+        i += 1;
+    }
+    ranges
+};
+
+static LIMITS: Limits = {
+    let mut limits = Limits {
+        range_index: [0; 69],
+        dimension: [Dimension::Dimensionless; 69],
+    };
+    let mut i = 0;
+    while i < TABLE.len() {
+        let (at, _) = distinct_position(i);
+        assert!(at < 256, "range indices are bytes");
+        #[allow(clippy::indexing_slicing)] // i < 69 = TABLE.len(), checked at compile time
+        {
+            limits.range_index[i] = at as u8;
+            limits.dimension[i] = TABLE[i].dimension;
         }
         i += 1;
     }
@@ -1239,13 +1304,20 @@ static LIMITS: [(Range, Dimension); 69] = {
 impl FieldId {
     /// The admissible range (the descriptor's, without linking the texts).
     pub fn range(self) -> Range {
-        LIMITS.get(self as usize).map_or(Range::UNBOUNDED, |l| l.0)
+        LIMITS
+            .range_index
+            .get(self as usize)
+            .and_then(|&at| RANGES.get(usize::from(at)))
+            .copied()
+            .unwrap_or(Range::UNBOUNDED)
     }
     /// The dimension (the descriptor's, without linking the texts).
     pub fn dimension(self) -> Dimension {
         LIMITS
+            .dimension
             .get(self as usize)
-            .map_or(Dimension::Dimensionless, |l| l.1)
+            .copied()
+            .unwrap_or(Dimension::Dimensionless)
     }
 }
 

@@ -98,14 +98,18 @@ impl From<core::fmt::Error> for ScenarioError {
     }
 }
 
-/// The scenario's model: the default fly with the firmware phase rule.
-/// The preset's quadratures come from the tables computed at compile time
-/// (the same model as `Model::new`), so the firmware carries no quadrature
-/// arithmetic.
-fn scenario_model<T: Real>() -> Result<Model<T>, ScenarioError> {
+/// The scenario's parameters: the default fly with the firmware phase rule.
+pub fn scenario_params<T: Real>() -> Params<T> {
     let mut params = Params::<T>::drosophila();
     params.options.phase = PhaseRule::FIRMWARE;
-    Model::new_tabulated(params).map_err(|_| ScenarioError::Core("model"))
+    params
+}
+
+/// The scenario's model, of [`scenario_params`]. The preset's quadratures
+/// come from the tables computed at compile time (the same model as
+/// `Model::new`), so the firmware carries no quadrature arithmetic.
+pub fn scenario_model<T: Real>() -> Result<Model<T>, ScenarioError> {
+    Model::new_tabulated(scenario_params()).map_err(|_| ScenarioError::Core("model"))
 }
 
 /// The scenario's haltere loop: pitch-rate feedback of [`RATE_GAIN_S`].
@@ -139,6 +143,16 @@ pub fn trim_and_modes<T: Real>(
     haltere: HaltereConfig<T>,
 ) -> Result<dipteran_core::Trim<T>, ScenarioError> {
     let model = scenario_model::<T>()?;
+    let trim = trim_line(out, &model)?;
+    modes_lines(out, &LinearModel::of(&model, &trim), haltere)?;
+    Ok(trim)
+}
+
+/// The trim of `model`, printed as the `trim` line.
+pub fn trim_line<T: Real>(
+    out: &mut impl Write,
+    model: &Model<T>,
+) -> Result<dipteran_core::Trim<T>, ScenarioError> {
     let trim = model.trim().map_err(|_| ScenarioError::Core("trim"))?;
     let c = &trim.controls;
     out.write_str("trim")?;
@@ -152,7 +166,17 @@ pub fn trim_and_modes<T: Real>(
         hex(out, v)?;
     }
     out.write_str("\n")?;
-    let linear = LinearModel::of(&model, &trim);
+    Ok(trim)
+}
+
+/// The `eig` and `eigh` lines: the eigenvalues of `linear`, open loop and
+/// with `haltere`.
+#[inline(never)]
+pub fn modes_lines<T: Real>(
+    out: &mut impl Write,
+    linear: &LinearModel<T>,
+    haltere: HaltereConfig<T>,
+) -> Result<(), ScenarioError> {
     for (tag, config) in [("eig", HaltereConfig::off()), ("eigh", haltere)] {
         let modes = linear
             .closed_loop_modes(&config)
@@ -164,7 +188,7 @@ pub fn trim_and_modes<T: Real>(
         }
         out.write_str("\n")?;
     }
-    Ok(trim)
+    Ok(())
 }
 
 /// Part 2 of the scenario: the averaged model at 1 kHz, about the trim of
@@ -185,12 +209,21 @@ pub fn averaged_simulation<T: Real>(
     trim: &dipteran_core::Trim<T>,
     haltere: HaltereConfig<T>,
 ) -> Result<Simulation<T>, ScenarioError> {
+    averaged_simulation_of(scenario_model::<T>()?, trim, haltere)
+}
+
+/// [`averaged_simulation`] of a model built by the caller.
+pub fn averaged_simulation_of<T: Real>(
+    model: Model<T>,
+    trim: &dipteran_core::Trim<T>,
+    haltere: HaltereConfig<T>,
+) -> Result<Simulation<T>, ScenarioError> {
     let initial = State {
         q_rad_s: T::one(),
         ..State::default()
     };
     Simulation::with_trim(
-        scenario_model::<T>()?,
+        model,
         *trim,
         Fidelity::Averaged,
         haltere,
@@ -230,7 +263,7 @@ pub fn time_resolved_run<T: Real>(
 /// Part 3 with a model built by the caller. Not inlined: the simulation is
 /// not yet on the stack while the model is built.
 #[inline(never)]
-fn time_resolved_flight<T: Real>(
+pub fn time_resolved_flight<T: Real>(
     out: &mut impl Write,
     model: Model<T>,
     trim: &dipteran_core::Trim<T>,

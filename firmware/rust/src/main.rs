@@ -21,11 +21,9 @@ use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
 use dipteran_core::{Fidelity, HaltereConfig, Inputs, Model, Params, PhaseRule, SpanModel, State};
 
-// The firmware runs the scenario's parts itself (`run_scenario`), not
-// `scenario::run`.
-#[allow(dead_code)]
-#[path = "../../scenario.rs"]
-mod scenario;
+// The firmware runs the scenario's parts itself (`run_scenario`), its
+// set-up from the crate compiled for size.
+use dipteran_firmware_setup::scenario;
 
 /// A line-buffered semihosting writer (one host call per line). The
 /// buffer is static: the scenario's deepest step runs below `main`'s frame.
@@ -214,7 +212,7 @@ fn bench(out: &mut Out) -> Option<()> {
         let mut params = Params::<f32>::drosophila();
         params.options.phase = PhaseRule::FIRMWARE;
         params.options.span = span;
-        let model = Model::new_tabulated(params).ok()?;
+        let model = dipteran_firmware_setup::model(params).ok()?;
         let trim = model.trim().ok()?;
         let inputs = Inputs::with_controls(trim.controls);
         let perturbed = State {
@@ -241,7 +239,7 @@ fn bench(out: &mut Out) -> Option<()> {
         use core::hint::black_box;
         let mut params = Params::<f32>::drosophila();
         params.options.phase = PhaseRule::FIRMWARE;
-        let model = Model::new_tabulated(params).ok()?;
+        let model = dipteran_firmware_setup::model(params).ok()?;
         let trim = model.trim().ok()?;
         let inputs = Inputs::with_controls(trim.controls);
         let state = State {
@@ -292,7 +290,7 @@ fn bench(out: &mut Out) -> Option<()> {
     // wrapper (what the C ABI calls) adds the bookkeeping.
     let mut params = Params::<f32>::drosophila();
     params.options = dipteran_core::ModelOptions::FIRMWARE;
-    let model = Model::new_tabulated(params).ok()?;
+    let model = dipteran_firmware_setup::model(params).ok()?;
     let mut sim = dipteran_core::Simulation::new(
         model,
         Fidelity::Averaged,
@@ -315,7 +313,7 @@ fn bench(out: &mut Out) -> Option<()> {
         .size(step_stack)
         .text("\n");
     // A second model of the same parameters (cheaper in flash than a clone).
-    let model = Model::new_tabulated(*sim.model().params()).ok()?;
+    let model = dipteran_firmware_setup::model(*sim.model().params()).ok()?;
     let dt = 1.0 / (40.0 * sim.trim().controls.frequency_hz);
     let mut flapping = dipteran_core::Simulation::new(
         model,
@@ -332,24 +330,69 @@ fn bench(out: &mut Out) -> Option<()> {
     Some(())
 }
 
-/// The reference scenario, as `scenario::run` prints it, with the averaged
-/// run's simulation in static memory: built in a frame of its own that
-/// returns before the steps, it then takes no stack while they run.
+/// The reference scenario, as `scenario::run` prints it: its set-up from
+/// the crate compiled for size, and the averaged run's simulation in static
+/// memory (built in a frame of its own that returns before the steps, it
+/// then takes no stack while they run).
 fn run_scenario(out: &mut Out) -> Result<(), scenario::ScenarioError> {
     let haltere = scenario::haltere::<f32>();
-    let trim = scenario::trim_and_modes(out, haltere)?;
-    scenario::averaged_steps(out, static_averaged_simulation(&trim)?)?;
-    scenario::time_resolved_run(out, &trim, haltere)?;
+    let trim = trim_and_modes(out, haltere)?;
+    scenario::averaged_steps(out, static_averaged_simulation(&trim, haltere)?)?;
+    time_resolved_run(out, &trim, haltere)?;
     scenario::end(out)
+}
+
+/// Part 1 (`scenario::trim_and_modes`).
+#[inline(never)]
+fn trim_and_modes(
+    out: &mut Out,
+    haltere: HaltereConfig<f32>,
+) -> Result<dipteran_core::Trim<f32>, scenario::ScenarioError> {
+    let model = scenario_model()?;
+    let trim = scenario::trim_line(out, &model)?;
+    let linear = dipteran_analysis::LinearModel::of(&model, &trim);
+    dipteran_firmware_setup::modes_lines(out, &linear, haltere)?;
+    Ok(trim)
 }
 
 #[inline(never)]
 fn static_averaged_simulation(
     trim: &dipteran_core::Trim<f32>,
+    haltere: HaltereConfig<f32>,
 ) -> Result<&'static mut dipteran_core::Simulation<f32>, scenario::ScenarioError> {
-    let sim = scenario::averaged_simulation(trim, scenario::haltere())?;
+    let model = scenario_model()?;
+    static_simulation_of(model, trim, haltere)
+}
+
+/// The averaged simulation of `model` in static memory. Not inlined: its
+/// temporaries are not on the stack while the model is built.
+#[inline(never)]
+fn static_simulation_of(
+    model: Model<f32>,
+    trim: &dipteran_core::Trim<f32>,
+    haltere: HaltereConfig<f32>,
+) -> Result<&'static mut dipteran_core::Simulation<f32>, scenario::ScenarioError> {
+    let sim = scenario::averaged_simulation_of(model, trim, haltere)?;
     cortex_m::singleton!(: dipteran_core::Simulation<f32> = sim)
         .ok_or(scenario::ScenarioError::Core("averaged init"))
+}
+
+/// The scenario's model (`scenario::scenario_model`), built by the crate
+/// compiled for size.
+fn scenario_model() -> Result<Model<f32>, scenario::ScenarioError> {
+    dipteran_firmware_setup::model(scenario::scenario_params())
+        .map_err(|_| scenario::ScenarioError::Core("model"))
+}
+
+/// Part 3 (`scenario::time_resolved_run`).
+#[inline(never)]
+fn time_resolved_run(
+    out: &mut Out,
+    trim: &dipteran_core::Trim<f32>,
+    haltere: HaltereConfig<f32>,
+) -> Result<(), scenario::ScenarioError> {
+    let model = scenario_model()?;
+    scenario::time_resolved_flight(out, model, trim, haltere)
 }
 
 #[entry]

@@ -43,16 +43,14 @@ pub fn decimal(out: &mut impl Write, n: u32) -> core::fmt::Result {
 /// `f64` (as `" {:016x}"` of its bits would).
 #[inline(never)]
 fn hex<T: Real>(out: &mut impl Write, v: T) -> core::fmt::Result {
+    const DIGITS: &str = "0123456789abcdef";
     let bits = v.to_f64().to_bits();
-    let mut text = [b' '; 17];
-    for (k, slot) in text.iter_mut().skip(1).enumerate() {
-        let nibble = (bits >> (60 - 4 * k)) & 0xf;
-        *slot = b"0123456789abcdef"
-            .get(nibble as usize)
-            .copied()
-            .unwrap_or(b'?');
+    out.write_str(" ")?;
+    for k in (0..16).rev() {
+        let nibble = ((bits >> (4 * k)) & 0xf) as usize;
+        out.write_str(DIGITS.get(nibble..=nibble).unwrap_or("?"))?;
     }
-    out.write_str(core::str::from_utf8(&text).map_err(|_| core::fmt::Error)?)
+    Ok(())
 }
 
 fn state_line<T: Real>(out: &mut impl Write, tag: &str, k: u32, s: &State<T>) -> core::fmt::Result {

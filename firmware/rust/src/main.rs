@@ -172,7 +172,8 @@ fn measure(
 ) -> Option<u32> {
     let mut state = start;
     let t0 = SYST::get_current();
-    for _ in 0..steps {
+    // An opaque count: the loop stays a loop (not 20 or 200 inlined steps).
+    for _ in 0..core::hint::black_box(steps) {
         model.step(fidelity, &mut state, inputs, dt).ok()?;
     }
     Some(ticks_since(t0) / steps)
@@ -300,7 +301,7 @@ fn bench(out: &mut Out) -> Option<()> {
     )
     .ok()?;
     let t0 = SYST::get_current();
-    for _ in 0..20 {
+    for _ in 0..core::hint::black_box(20) {
         sim.step(&Default::default(), 1e-3).ok()?;
     }
     let ticks = ticks_since(t0);

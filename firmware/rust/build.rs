@@ -18,6 +18,10 @@ fn main() {
     };
     let out = PathBuf::from(env::var_os("OUT_DIR").expect("OUT_DIR"));
     fs::write(out.join("memory.x"), memory).expect("write memory.x");
+    // cortex-m-rt's `device` feature includes the device's handler names
+    // from device.x: the firmware names none (see `__INTERRUPTS`).
+    fs::write(out.join("device.x"), "/* no device interrupt handlers */\n")
+        .expect("write device.x");
     println!("cargo:rustc-link-search={}", out.display());
     println!("cargo:rerun-if-changed=build.rs");
 }

@@ -446,6 +446,18 @@ fn main() -> ! {
     }
 }
 
+extern "C" {
+    fn DefaultHandler();
+}
+
+/// The device interrupt vectors. The firmware enables no device interrupt
+/// (SysTick is a core exception), so it needs none; cortex-m-rt asks for at
+/// least one entry. Instead of its default of 240 entries (960 B of flash),
+/// one: the default handler.
+#[link_section = ".vector_table.interrupts"]
+#[no_mangle]
+static __INTERRUPTS: [unsafe extern "C" fn(); 1] = [DefaultHandler];
+
 #[panic_handler]
 fn panic(_info: &core::panic::PanicInfo<'_>) -> ! {
     debug::exit(debug::EXIT_FAILURE);

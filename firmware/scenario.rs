@@ -35,14 +35,14 @@ pub const TIME_RESOLVED_EVERY: u32 = 40;
 
 /// Writes `n` in decimal, as `{}` would: `itoa` instead of `core::fmt`,
 /// whose machinery is a tenth of the firmware's flash.
-pub fn decimal(out: &mut impl Write, n: u32) -> core::fmt::Result {
+pub fn decimal(out: &mut dyn Write, n: u32) -> core::fmt::Result {
     out.write_str(itoa::Buffer::new().format(n))
 }
 
 /// Writes a space and the 16 lower-case hex digits of `v` widened to
 /// `f64` (as `" {:016x}"` of its bits would).
 #[inline(never)]
-fn hex<T: Real>(out: &mut impl Write, v: T) -> core::fmt::Result {
+fn hex<T: Real>(out: &mut dyn Write, v: T) -> core::fmt::Result {
     const DIGITS: &str = "0123456789abcdef";
     let bits = v.to_f64().to_bits();
     out.write_str(" ")?;
@@ -53,7 +53,7 @@ fn hex<T: Real>(out: &mut impl Write, v: T) -> core::fmt::Result {
     Ok(())
 }
 
-fn state_line<T: Real>(out: &mut impl Write, tag: &str, k: u32, s: &State<T>) -> core::fmt::Result {
+fn state_line<T: Real>(out: &mut dyn Write, tag: &str, k: u32, s: &State<T>) -> core::fmt::Result {
     out.write_str(tag)?;
     out.write_str(" ")?;
     decimal(out, k)?;
@@ -117,7 +117,7 @@ pub fn haltere<T: Real>() -> HaltereConfig<T> {
 
 /// Runs the scenario in `T`, printing to `out`.
 #[inline(never)]
-pub fn run<T: Real>(out: &mut impl Write) -> Result<(), ScenarioError> {
+pub fn run<T: Real>(out: &mut dyn Write) -> Result<(), ScenarioError> {
     let haltere = haltere::<T>();
     // Each part in its own frame, each building its own model: a model is
     // most of a microcontroller's stack, and it need not hold two at once.
@@ -128,7 +128,7 @@ pub fn run<T: Real>(out: &mut impl Write) -> Result<(), ScenarioError> {
 }
 
 /// The scenario's last line.
-pub fn end(out: &mut impl Write) -> Result<(), ScenarioError> {
+pub fn end(out: &mut dyn Write) -> Result<(), ScenarioError> {
     out.write_str("end\n")?;
     Ok(())
 }
@@ -137,7 +137,7 @@ pub fn end(out: &mut impl Write) -> Result<(), ScenarioError> {
 /// about it, open loop and with the (undelayed) haltere loop.
 #[inline(never)]
 pub fn trim_and_modes<T: Real>(
-    out: &mut impl Write,
+    out: &mut dyn Write,
     haltere: HaltereConfig<T>,
 ) -> Result<dipteran_core::Trim<T>, ScenarioError> {
     let model = scenario_model::<T>()?;
@@ -148,7 +148,7 @@ pub fn trim_and_modes<T: Real>(
 
 /// The trim of `model`, printed as the `trim` line.
 pub fn trim_line<T: Real>(
-    out: &mut impl Write,
+    out: &mut dyn Write,
     model: &Model<T>,
 ) -> Result<dipteran_core::Trim<T>, ScenarioError> {
     let trim = model.trim().map_err(|_| ScenarioError::Core("trim"))?;
@@ -171,7 +171,7 @@ pub fn trim_line<T: Real>(
 /// with `haltere`.
 #[inline(never)]
 pub fn modes_lines<T: Real>(
-    out: &mut impl Write,
+    out: &mut dyn Write,
     linear: &LinearModel<T>,
     haltere: HaltereConfig<T>,
 ) -> Result<(), ScenarioError> {
@@ -193,7 +193,7 @@ pub fn modes_lines<T: Real>(
 /// part 1 (what `Simulation::new` would compute again).
 #[inline(never)]
 pub fn averaged_run<T: Real>(
-    out: &mut impl Write,
+    out: &mut dyn Write,
     trim: &dipteran_core::Trim<T>,
     haltere: HaltereConfig<T>,
 ) -> Result<(), ScenarioError> {
@@ -234,7 +234,7 @@ pub fn averaged_simulation_of<T: Real>(
 /// The steps and lines of part 2, on the simulation of
 /// [`averaged_simulation`].
 pub fn averaged_steps<T: Real>(
-    out: &mut impl Write,
+    out: &mut dyn Write,
     sim: &mut Simulation<T>,
 ) -> Result<(), ScenarioError> {
     let none = Default::default();
@@ -251,7 +251,7 @@ pub fn averaged_steps<T: Real>(
 /// Part 3 of the scenario: the time-resolved model, 40 steps per wingbeat.
 #[inline(never)]
 pub fn time_resolved_run<T: Real>(
-    out: &mut impl Write,
+    out: &mut dyn Write,
     trim: &dipteran_core::Trim<T>,
     haltere: HaltereConfig<T>,
 ) -> Result<(), ScenarioError> {
@@ -262,7 +262,7 @@ pub fn time_resolved_run<T: Real>(
 /// not yet on the stack while the model is built.
 #[inline(never)]
 pub fn time_resolved_flight<T: Real>(
-    out: &mut impl Write,
+    out: &mut dyn Write,
     model: Model<T>,
     trim: &dipteran_core::Trim<T>,
     haltere: HaltereConfig<T>,

@@ -38,6 +38,5 @@ pub fn modes_lines(
     linear: &LinearModel<f32>,
     haltere: HaltereConfig<f32>,
 ) -> Result<(), scenario::ScenarioError> {
-    let mut out = out;
-    scenario::modes_lines(&mut out, linear, haltere)
+    scenario::modes_lines(out, linear, haltere)
 }

@@ -176,11 +176,12 @@ pub fn modes_lines<T: Real>(
     haltere: HaltereConfig<T>,
 ) -> Result<(), ScenarioError> {
     for (tag, config) in [("eig", HaltereConfig::off()), ("eigh", haltere)] {
-        let modes = linear
-            .closed_loop_modes(&config)
+        // The eigenvalues of `closed_loop_modes`, without its eigenvectors
+        // and classification (which the lines do not print).
+        let eigenvalues = dipteran_analysis::modes::eigenvalues(&linear.closed_loop(&config).a)
             .map_err(|_| ScenarioError::Core("modes"))?;
         out.write_str(tag)?;
-        for z in modes.eigenvalues.iter() {
+        for z in eigenvalues.iter() {
             hex(out, z.re)?;
             hex(out, z.im)?;
         }

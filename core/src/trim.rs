@@ -99,22 +99,29 @@ impl core::fmt::Display for TrimError {
 const FREQUENCY_LIMIT_FACTOR: f64 = 10.0;
 const MAX_ITERATIONS: u32 = 40;
 
+/// The hover residual at `controls`: the averaged forces plus the weight
+/// (N, N m), and those scaled by the weight and by the weight times the wing
+/// length (the quantities the trim drives to zero). Not inlined: the solver
+/// calls it from several places, and set-up code need not be copied there.
+#[inline(never)]
+fn residual_at<T: Real>(model: &Model<T>, controls: &Controls<T>) -> (Forces<T>, [T; 3]) {
+    let weight = model.weight_n();
+    let moment_scale = weight * model.params().morphology.wing_length_m;
+    let f = model.averaged_forces(&State::default(), &Inputs::with_controls(*controls));
+    let r = Forces {
+        x_n: f.x_n,
+        z_n: f.z_n + weight,
+        m_n_m: f.m_n_m,
+    };
+    (r, [r.x_n / weight, r.z_n / weight, r.m_n_m / moment_scale])
+}
+
 /// Trims the averaged model of `model` in hover, balancing the weight with
 /// `heave` (behind [`Model::trim`] and [`Model::trim_with`]).
 pub(crate) fn solve<T: Real>(model: &Model<T>, heave: HeaveControl) -> Result<Trim<T>, TrimError> {
     let nominal = model.params().nominal_controls;
-    let hover = State::default();
     let weight = model.weight_n();
-    let moment_scale = weight * model.params().morphology.wing_length_m;
-    let residual_of = |controls: &Controls<T>| -> (Forces<T>, [T; 3]) {
-        let f = model.averaged_forces(&hover, &Inputs::with_controls(*controls));
-        let r = Forces {
-            x_n: f.x_n,
-            z_n: f.z_n + weight,
-            m_n_m: f.m_n_m,
-        };
-        (r, [r.x_n / weight, r.z_n / weight, r.m_n_m / moment_scale])
-    };
+    let residual_of = |controls: &Controls<T>| residual_at(model, controls);
     let norm = |r: &[T; 3]| r.iter().fold(T::zero(), |acc, v| acc.max(v.abs()));
     let frequency_limit = nominal.frequency_hz * T::of(FREQUENCY_LIMIT_FACTOR);
 

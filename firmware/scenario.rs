@@ -33,17 +33,36 @@ pub const TIME_RESOLVED_STEPS: u32 = 400;
 /// Time-resolved print interval (steps).
 pub const TIME_RESOLVED_EVERY: u32 = 40;
 
-/// Writes `n` in decimal, as `{}` would: `itoa` instead of `core::fmt`,
-/// whose machinery is a tenth of the firmware's flash.
+/// Writes `n` in decimal, as `{}` would, without `core::fmt` (whose
+/// machinery is a tenth of the firmware's flash).
+#[inline(never)]
 pub fn decimal(out: &mut dyn Write, n: u32) -> core::fmt::Result {
-    out.write_str(itoa::Buffer::new().format(n))
+    // Digits from the lowest: u32::MAX has ten.
+    let mut digits = [0u8; 10];
+    let mut count = 0;
+    let mut rest = n;
+    for slot in digits.iter_mut() {
+        *slot = (rest % 10) as u8;
+        rest /= 10;
+        count += 1;
+        if rest == 0 {
+            break;
+        }
+    }
+    for &digit in digits.iter().take(count).rev() {
+        let at = usize::from(digit);
+        out.write_str(DIGITS.get(at..=at).unwrap_or("?"))?;
+    }
+    Ok(())
 }
+
+/// The hex digits, lower case (the first ten are the decimal ones).
+const DIGITS: &str = "0123456789abcdef";
 
 /// Writes a space and the 16 lower-case hex digits of `v` widened to
 /// `f64` (as `" {:016x}"` of its bits would).
 #[inline(never)]
 fn hex<T: Real>(out: &mut dyn Write, v: T) -> core::fmt::Result {
-    const DIGITS: &str = "0123456789abcdef";
     let bits = v.to_f64().to_bits();
     out.write_str(" ")?;
     for k in (0..16).rev() {

@@ -248,8 +248,11 @@ fn bench(out: &mut Out) -> Option<()> {
             u_m_s: 0.05,
             ..State::default()
         };
-        let n = 100u32;
-        let per_call = |out: &mut Out, name: &str, f: &mut dyn FnMut(f32)| -> Option<()> {
+        // Not inlined: one copy of the loop and the line, each piece a call
+        // through `f`.
+        #[inline(never)]
+        fn per_call(out: &mut Out, name: &str, f: &mut dyn FnMut(f32)) -> Option<()> {
+            let n = 100u32;
             let t0 = SYST::get_current();
             for k in 0..n {
                 f(black_box(0.0613 * k as f32 + 0.01));
@@ -261,7 +264,7 @@ fn bench(out: &mut Out) -> Option<()> {
                 .number(ticks_x100)
                 .text("\n");
             Some(())
-        };
+        }
         per_call(out, "averaged_forces_be8_x100", &mut |_| {
             black_box(model.averaged_forces(black_box(&state), &inputs));
         })?;

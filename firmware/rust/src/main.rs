@@ -21,17 +21,20 @@ use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
 use dipteran_core::{Fidelity, HaltereConfig, Inputs, Model, Params, PhaseRule, SpanModel, State};
 
-#[path = "../../scenario.rs"]
-mod scenario;
+// The firmware runs the scenario's parts itself (`run_scenario`), its
+// set-up from the crate compiled for size.
+use dipteran_firmware_setup::scenario;
 
-/// A line-buffered semihosting writer (one host call per line).
+/// A line-buffered semihosting writer (one host call per line). The
+/// buffer is static: the scenario's deepest step runs below `main`'s frame.
 struct Out {
     host: Option<hio::HostStream>,
-    buffer: [u8; 256],
+    buffer: &'static mut [u8],
     len: usize,
 }
 
 impl Out {
+    #[inline(never)]
     fn flush(&mut self) {
         if let (Some(host), Some(bytes)) = (self.host.as_mut(), self.buffer.get(..self.len)) {
             let _ = host.write_all(bytes);
@@ -40,7 +43,30 @@ impl Out {
     }
 }
 
+impl Out {
+    /// Appends `text` (a line goes out at its `\n`).
+    #[inline(never)]
+    fn text(&mut self, text: &str) -> &mut Self {
+        let _ = self.write_str(text);
+        self
+    }
+
+    /// Appends `n` in decimal (as `{}` would, without `core::fmt`).
+    #[inline(never)]
+    fn number(&mut self, n: u32) -> &mut Self {
+        let _ = scenario::decimal(self, n);
+        self
+    }
+
+    /// Appends a `usize` in decimal (a stack depth: far below `u32::MAX`).
+    fn size(&mut self, n: usize) -> &mut Self {
+        self.number(u32::try_from(n).unwrap_or(u32::MAX))
+    }
+}
+
 impl Write for Out {
+    // One copy: the output is not on any measured path.
+    #[inline(never)]
     fn write_str(&mut self, s: &str) -> core::fmt::Result {
         for &b in s.as_bytes() {
             if let Some(slot) = self.buffer.get_mut(self.len) {
@@ -146,7 +172,8 @@ fn measure(
 ) -> Option<u32> {
     let mut state = start;
     let t0 = SYST::get_current();
-    for _ in 0..steps {
+    // An opaque count: the loop stays a loop (not 20 or 200 inlined steps).
+    for _ in 0..core::hint::black_box(steps) {
         model.step(fidelity, &mut state, inputs, dt).ok()?;
     }
     Some(ticks_since(t0) / steps)
@@ -157,7 +184,7 @@ fn measure(
 #[inline(never)]
 fn simulation_without_haltere(out: &mut Out, model: &Model<f32>) -> Option<()> {
     let mut sim = dipteran_core::Simulation::new(
-        model.clone(),
+        dipteran_firmware_setup::model(*model.params()).ok()?,
         Fidelity::Averaged,
         HaltereConfig::off(),
         State {
@@ -173,12 +200,11 @@ fn simulation_without_haltere(out: &mut Out, model: &Model<f32>) -> Option<()> {
     for _ in 0..20 {
         sim.step(&Default::default(), 1e-3).ok()?;
     }
-    writeln!(
-        out,
-        "# ticks_per_step simulation_averaged_no_haltere be3 {}",
-        ticks_since(t0) / 20
-    )
-    .ok()
+    let ticks = ticks_since(t0);
+    out.text("# ticks_per_step simulation_averaged_no_haltere be3 ")
+        .number(ticks / 20)
+        .text("\n");
+    Some(())
 }
 
 #[inline(never)]
@@ -189,12 +215,11 @@ fn bench(out: &mut Out) -> Option<()> {
     let t0 = SYST::get_current();
     known_loop(n);
     let ticks = ticks_since(t0);
-    writeln!(
-        out,
-        "# calibration {} instructions {ticks} ticks",
-        2 * n + 3
-    )
-    .ok()?;
+    out.text("# calibration ")
+        .number(2 * n + 3)
+        .text(" instructions ")
+        .number(ticks)
+        .text(" ticks\n");
     for (name, span) in [
         (
             "be8",
@@ -216,7 +241,7 @@ fn bench(out: &mut Out) -> Option<()> {
         let mut params = Params::<f32>::drosophila();
         params.options.phase = PhaseRule::FIRMWARE;
         params.options.span = span;
-        let model = Model::new_tabulated(params).ok()?;
+        let model = dipteran_firmware_setup::model(params).ok()?;
         let trim = model.trim().ok()?;
         let inputs = Inputs::with_controls(trim.controls);
         let perturbed = State {
@@ -225,17 +250,25 @@ fn bench(out: &mut Out) -> Option<()> {
             ..State::default()
         };
         let averaged = measure(&model, Fidelity::Averaged, &inputs, perturbed, 1e-3, 20)?;
-        writeln!(out, "# ticks_per_step averaged {name} {averaged}").ok()?;
+        out.text("# ticks_per_step averaged ")
+            .text(name)
+            .text(" ")
+            .number(averaged)
+            .text("\n");
         let dt = 1.0 / (40.0 * trim.controls.frequency_hz);
         let flapping = measure(&model, Fidelity::TimeResolved, &inputs, perturbed, dt, 200)?;
-        writeln!(out, "# ticks_per_step time_resolved {name} {flapping}").ok()?;
+        out.text("# ticks_per_step time_resolved ")
+            .text(name)
+            .text(" ")
+            .number(flapping)
+            .text("\n");
     }
     // Where a step's instructions go: the pieces, per call.
     {
         use core::hint::black_box;
         let mut params = Params::<f32>::drosophila();
         params.options.phase = PhaseRule::FIRMWARE;
-        let model = Model::new_tabulated(params).ok()?;
+        let model = dipteran_firmware_setup::model(params).ok()?;
         let trim = model.trim().ok()?;
         let inputs = Inputs::with_controls(trim.controls);
         let state = State {
@@ -243,14 +276,23 @@ fn bench(out: &mut Out) -> Option<()> {
             u_m_s: 0.05,
             ..State::default()
         };
-        let n = 100u32;
-        let per_call = |out: &mut Out, name: &str, f: &mut dyn FnMut(f32)| -> Option<()> {
+        // Not inlined: one copy of the loop and the line, each piece a call
+        // through `f`.
+        #[inline(never)]
+        fn per_call(out: &mut Out, name: &str, f: &mut dyn FnMut(f32)) -> Option<()> {
+            let n = 100u32;
             let t0 = SYST::get_current();
             for k in 0..n {
                 f(black_box(0.0613 * k as f32 + 0.01));
             }
-            writeln!(out, "# ticks_per_call {name} {}", ticks_since(t0) * 100 / n).ok()
-        };
+            let ticks_x100 = ticks_since(t0) * 100 / n;
+            out.text("# ticks_per_call ")
+                .text(name)
+                .text(" ")
+                .number(ticks_x100)
+                .text("\n");
+            Some(())
+        }
         per_call(out, "averaged_forces_be8_x100", &mut |_| {
             black_box(model.averaged_forces(black_box(&state), &inputs));
         })?;
@@ -280,7 +322,7 @@ fn bench(out: &mut Out) -> Option<()> {
     // wrapper (what the C ABI calls) adds the bookkeeping.
     let mut params = Params::<f32>::drosophila();
     params.options = dipteran_core::ModelOptions::FIRMWARE;
-    let model = Model::new_tabulated(params).ok()?;
+    let model = dipteran_firmware_setup::model(params).ok()?;
     let mut sim = dipteran_core::Simulation::new(
         model,
         Fidelity::Averaged,
@@ -290,20 +332,21 @@ fn bench(out: &mut Out) -> Option<()> {
     )
     .ok()?;
     let t0 = SYST::get_current();
-    for _ in 0..20 {
+    for _ in 0..core::hint::black_box(20) {
         sim.step(&Default::default(), 1e-3).ok()?;
     }
-    writeln!(
-        out,
-        "# ticks_per_step simulation_averaged_haltere be3 {}",
-        ticks_since(t0) / 20
-    )
-    .ok()?;
+    let ticks = ticks_since(t0);
+    out.text("# ticks_per_step simulation_averaged_haltere be3 ")
+        .number(ticks / 20)
+        .text("\n");
     simulation_without_haltere(out, sim.model())?;
     // The step's own stack, averaged and time-resolved (FIRMWARE options).
     let step_stack = step_stack_bytes(&mut sim)?;
-    writeln!(out, "# step_stack_bytes averaged {step_stack}").ok()?;
-    let model = sim.model().clone();
+    out.text("# step_stack_bytes averaged ")
+        .size(step_stack)
+        .text("\n");
+    // A second model of the same parameters (cheaper in flash than a clone).
+    let model = dipteran_firmware_setup::model(*sim.model().params()).ok()?;
     let dt = 1.0 / (40.0 * sim.trim().controls.frequency_hz);
     let mut flapping = dipteran_core::Simulation::new(
         model,
@@ -314,19 +357,91 @@ fn bench(out: &mut Out) -> Option<()> {
     )
     .ok()?;
     let step_stack = step_stack_bytes(&mut flapping)?;
-    writeln!(out, "# step_stack_bytes time_resolved {step_stack}").ok()?;
+    out.text("# step_stack_bytes time_resolved ")
+        .size(step_stack)
+        .text("\n");
     Some(())
+}
+
+/// The reference scenario, as `scenario::run` prints it: its set-up from
+/// the crate compiled for size, and the averaged run's simulation in static
+/// memory (built in a frame of its own that returns before the steps, it
+/// then takes no stack while they run).
+fn run_scenario(out: &mut Out) -> Result<(), scenario::ScenarioError> {
+    let haltere = scenario::haltere::<f32>();
+    let trim = trim_and_modes(out, haltere)?;
+    scenario::averaged_steps(out, static_averaged_simulation(&trim, haltere)?)?;
+    time_resolved_run(out, &trim, haltere)?;
+    scenario::end(out)
+}
+
+/// Part 1 (`scenario::trim_and_modes`).
+#[inline(never)]
+fn trim_and_modes(
+    out: &mut Out,
+    haltere: HaltereConfig<f32>,
+) -> Result<dipteran_core::Trim<f32>, scenario::ScenarioError> {
+    let model = scenario_model()?;
+    let trim = scenario::trim_line(out, &model)?;
+    let linear = dipteran_analysis::LinearModel::of(&model, &trim);
+    dipteran_firmware_setup::modes_lines(out, &linear, haltere)?;
+    Ok(trim)
+}
+
+#[inline(never)]
+fn static_averaged_simulation(
+    trim: &dipteran_core::Trim<f32>,
+    haltere: HaltereConfig<f32>,
+) -> Result<&'static mut dipteran_core::Simulation<f32>, scenario::ScenarioError> {
+    let model = scenario_model()?;
+    static_simulation_of(model, trim, haltere)
+}
+
+/// The averaged simulation of `model` in static memory. Not inlined: its
+/// temporaries are not on the stack while the model is built.
+#[inline(never)]
+fn static_simulation_of(
+    model: Model<f32>,
+    trim: &dipteran_core::Trim<f32>,
+    haltere: HaltereConfig<f32>,
+) -> Result<&'static mut dipteran_core::Simulation<f32>, scenario::ScenarioError> {
+    let sim = scenario::averaged_simulation_of(model, trim, haltere)?;
+    cortex_m::singleton!(: dipteran_core::Simulation<f32> = sim)
+        .ok_or(scenario::ScenarioError::Core("averaged init"))
+}
+
+/// The scenario's model (`scenario::scenario_model`), built by the crate
+/// compiled for size.
+fn scenario_model() -> Result<Model<f32>, scenario::ScenarioError> {
+    dipteran_firmware_setup::model(scenario::scenario_params())
+        .map_err(|_| scenario::ScenarioError::Core("model"))
+}
+
+/// Part 3 (`scenario::time_resolved_run`).
+#[inline(never)]
+fn time_resolved_run(
+    out: &mut Out,
+    trim: &dipteran_core::Trim<f32>,
+    haltere: HaltereConfig<f32>,
+) -> Result<(), scenario::ScenarioError> {
+    let model = scenario_model()?;
+    scenario::time_resolved_flight(out, model, trim, haltere)
 }
 
 #[entry]
 fn main() -> ! {
     paint_stack();
+    let buffer = cortex_m::singleton!(: [u8; 256] = [0; 256]);
+    let mut ok = buffer.is_some();
     let mut out = Out {
         host: hio::hstdout().ok(),
-        buffer: [0; 256],
+        buffer: match buffer {
+            Some(buffer) => buffer,
+            None => &mut [],
+        },
         len: 0,
     };
-    let mut ok = out.host.is_some();
+    ok &= out.host.is_some();
     if let Some(mut peripherals) = cortex_m::Peripherals::take() {
         let syst = &mut peripherals.SYST;
         syst.set_clock_source(SystClkSource::Core);
@@ -336,22 +451,22 @@ fn main() -> ! {
     } else {
         ok = false;
     }
-    let _ = writeln!(out, "# f32");
-    if let Err(e) = scenario::run::<f32>(&mut out) {
-        let _ = writeln!(out, "# scenario failed: {}", e.message());
+    out.text("# f32\n");
+    if let Err(e) = run_scenario(&mut out) {
+        out.text("# scenario failed: ").text(e.message()).text("\n");
         ok = false;
     }
     // Before the benchmark, which repaints the stack to measure one step.
-    let _ = writeln!(
-        out,
-        "# stack_high_water_scenario_bytes {}",
-        stack_high_water()
-    );
+    out.text("# stack_high_water_scenario_bytes ")
+        .size(stack_high_water())
+        .text("\n");
     if bench(&mut out).is_none() {
-        let _ = writeln!(out, "# benchmark failed");
+        out.text("# benchmark failed\n");
         ok = false;
     }
-    let _ = writeln!(out, "# stack_high_water_bytes {}", stack_high_water());
+    out.text("# stack_high_water_bytes ")
+        .size(stack_high_water())
+        .text("\n");
     out.flush();
     debug::exit(if ok {
         debug::EXIT_SUCCESS
@@ -362,6 +477,18 @@ fn main() -> ! {
         cortex_m::asm::bkpt();
     }
 }
+
+extern "C" {
+    fn DefaultHandler();
+}
+
+/// The device interrupt vectors. The firmware enables no device interrupt
+/// (SysTick is a core exception), so it needs none; cortex-m-rt asks for at
+/// least one entry. Instead of its default of 240 entries (960 B of flash),
+/// one: the default handler.
+#[link_section = ".vector_table.interrupts"]
+#[no_mangle]
+static __INTERRUPTS: [unsafe extern "C" fn(); 1] = [DefaultHandler];
 
 #[panic_handler]
 fn panic(_info: &core::panic::PanicInfo<'_>) -> ! {

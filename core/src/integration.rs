@@ -10,6 +10,7 @@
 //! it is finite, so a failed step leaves the state exactly as it was.
 
 use crate::body::{Inputs, State, StateRate};
+use crate::kinematics::{PhaseKinematics, StrokeKinematics};
 use crate::model::{Fidelity, Model};
 use crate::params::{ParamError, ParamField};
 use crate::real::Real;
@@ -89,13 +90,29 @@ impl core::fmt::Display for StepError {
 /// `angle` wrapped into `[0, 2 pi)` (rad).
 #[inline]
 pub fn wrap_phase<T: Real>(angle: T) -> T {
-    let turns = (angle / T::two_pi()).floor();
+    let turns = floor_of(angle / T::two_pi());
     let wrapped = angle - turns * T::two_pi();
     // Rounding can land exactly on 2 pi.
     if wrapped >= T::two_pi() || wrapped < T::zero() {
         T::zero()
     } else {
         wrapped
+    }
+}
+
+/// `floor(x)`, bit for bit: for `0 < x < 2^22` by one conversion to the
+/// nearest integer (exact there; `floor` is a software routine on a
+/// single-precision FPU), otherwise by `floor`.
+#[inline(always)]
+fn floor_of<T: Real>(x: T) -> T {
+    if !(x > T::zero() && x < T::of(4_194_304.0)) {
+        return x.floor();
+    }
+    let nearest = T::from_int(x.nearest_int());
+    if nearest > x {
+        nearest - T::one()
+    } else {
+        nearest
     }
 }
 
@@ -124,17 +141,41 @@ pub(crate) fn step<T: Real>(
     inputs: &Inputs<T>,
     dt: T,
 ) -> Result<(), StepError> {
+    step_with_memo(
+        model,
+        fidelity,
+        state,
+        inputs,
+        dt,
+        &mut TimeResolvedMemo::default(),
+    )
+}
+
+/// [`step`] with the time-resolved wing kinematics memo of the caller (the
+/// same result, to the bit).
+pub(crate) fn step_with_memo<T: Real>(
+    model: &Model<T>,
+    fidelity: Fidelity,
+    state: &mut State<T>,
+    inputs: &Inputs<T>,
+    dt: T,
+    memo: &mut TimeResolvedMemo<T>,
+) -> Result<(), StepError> {
     check(state, inputs, dt)?;
     // Controls are constant over the step and the phase advances at the
     // constant rate 2 pi f, so the wing kinematics of each stage are known
     // in advance: three phases for the time-resolved model, and the phase
     // nodes (once for all four stages) for the averaged one.
     let geometry = model.geometry(&inputs.controls);
-    let mut next = match fidelity {
-        Fidelity::TimeResolved => time_resolved_rk4(model, state, inputs, &geometry, dt),
-        Fidelity::Averaged => averaged_rk4(model, state, inputs, &geometry, dt),
+    let next = match fidelity {
+        // Wrapped already (the phase its end kinematics are for).
+        Fidelity::TimeResolved => time_resolved_rk4(model, state, inputs, &geometry, dt, memo),
+        Fidelity::Averaged => {
+            let mut next = averaged_rk4(model, state, inputs, &geometry, dt);
+            next.phase_rad = wrap_phase(next.phase_rad);
+            next
+        }
     };
-    next.phase_rad = wrap_phase(next.phase_rad);
     if !next.is_finite() {
         return Err(StepError::Diverged);
     }
@@ -142,7 +183,81 @@ pub(crate) fn step<T: Real>(
     Ok(())
 }
 
-/// The time-resolved model's RK4 step, in a frame of its own.
+/// Wing kinematics a time-resolved step leaves for the next one: the end
+/// of a step is the start of the next at the same phase, and the half
+/// advance is the same while the frequency and the step are. A pure memo:
+/// every entry is a function of its key alone, so a step with it gives the
+/// same bits as one without, and it compares equal to any other.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TimeResolvedMemo<T> {
+    /// Phase (rad) of `phase` and `sin_cos_stroke`; NaN when empty.
+    phase_rad: T,
+    phase: PhaseKinematics<T>,
+    /// `(phi_off, Phi)` (rad) `sin_cos_stroke` was computed for.
+    stroke_controls_rad: (T, T),
+    sin_cos_stroke: (T, T),
+    /// Half the phase advance of a step (rad) of `sin_cos_half_advance`.
+    half_advance_rad: T,
+    sin_cos_half_advance: (T, T),
+}
+
+impl<T: Real> Default for TimeResolvedMemo<T> {
+    fn default() -> Self {
+        let empty = T::of(f64::NAN);
+        TimeResolvedMemo {
+            phase_rad: empty,
+            phase: PhaseKinematics {
+                sin_phase: empty,
+                cos_phase: empty,
+                pitch_rad: empty,
+                sin_pitch: empty,
+                cos_pitch: empty,
+            },
+            stroke_controls_rad: (empty, empty),
+            sin_cos_stroke: (empty, empty),
+            half_advance_rad: empty,
+            sin_cos_half_advance: (empty, empty),
+        }
+    }
+}
+
+impl<T> PartialEq for TimeResolvedMemo<T> {
+    /// Always equal: a memo changes no result, so it is no part of the
+    /// value of what holds it.
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+/// Whether `a` and `b` are the same finite value, sign of zero included
+/// (for memo keys: NaN matches nothing).
+#[inline(always)]
+fn same_value<T: Real>(a: T, b: T) -> bool {
+    a == b && a.is_sign_negative() == b.is_sign_negative()
+}
+
+/// `(sin x, cos x)` from those of a nearby `base` (rad) by angle addition,
+/// the difference by the short series when it is within 0.3 rad (else
+/// directly): within a few rounding errors of [`crate::fastmath::sin_cos`]
+/// (tested: 4e-7 absolute in `f32`, 4e-16 in `f64`, against `libm`).
+#[inline(always)]
+fn sin_cos_near<T: Real>(base_rad: T, sin_cos_base: (T, T), x: T) -> (T, T) {
+    let delta = x - base_rad;
+    if !(delta.abs() <= T::of(0.3)) {
+        return crate::fastmath::sin_cos(x);
+    }
+    let (sin_base, cos_base) = sin_cos_base;
+    let (sin_delta, cos_delta) = crate::fastmath::sin_cos_short(delta);
+    (
+        sin_base * cos_delta + cos_base * sin_delta,
+        cos_base * cos_delta - sin_base * sin_delta,
+    )
+}
+
+/// The time-resolved model's RK4 step, in a frame of its own. The wing
+/// kinematics at the start come from `memo` when it holds them; those at the
+/// middle are the start's phase rotated by half the advance; those at the
+/// end are at the phase the step commits, and are left in `memo`.
 #[inline(never)]
 fn time_resolved_rk4<T: Real>(
     model: &Model<T>,
@@ -150,23 +265,90 @@ fn time_resolved_rk4<T: Real>(
     inputs: &Inputs<T>,
     geometry: &crate::aerodynamics::WingGeometry<T>,
     dt: T,
+    memo: &mut TimeResolvedMemo<T>,
 ) -> State<T> {
-    let advance = T::two_pi() * inputs.controls.frequency_hz * dt;
-    let wing_at =
-        |fraction: T| model.wing_state(&inputs.controls, state.phase_rad + fraction * advance);
-    let wings = [wing_at(T::zero()), wing_at(T::of(0.5)), wing_at(T::one())];
-    rk4(state, dt, |stage, s| {
+    let controls = &inputs.controls;
+    let wave = model.pitch_wave();
+    let stroke = StrokeKinematics::new(controls);
+    let stroke_controls_rad = (controls.stroke_offset_rad, controls.stroke_amplitude_rad);
+    // The phase the RK4 combination commits: every stage's phase rate is
+    // 2 pi f, summed as `rk4` sums the stages.
+    let phase_rate = T::two_pi() * controls.frequency_hz;
+    let two = T::of(2.0);
+    let slope = phase_rate + two * phase_rate + two * phase_rate + phase_rate;
+    let end_phase_unwrapped = state.phase_rad + dt / T::of(6.0) * slope;
+    let end_phase = wrap_phase(end_phase_unwrapped);
+
+    let start_known = same_value(memo.phase_rad, state.phase_rad);
+    let start = if start_known {
+        memo.phase
+    } else {
+        PhaseKinematics::new(wave, state.phase_rad)
+    };
+    let start_stroke = if start_known
+        && same_value(memo.stroke_controls_rad.0, stroke_controls_rad.0)
+        && same_value(memo.stroke_controls_rad.1, stroke_controls_rad.1)
+    {
+        memo.sin_cos_stroke
+    } else {
+        stroke.sin_cos(start.cos_phase)
+    };
+    let half_advance_rad = phase_rate * dt * T::of(0.5);
+    let (sin_half, cos_half) = if same_value(memo.half_advance_rad, half_advance_rad) {
+        memo.sin_cos_half_advance
+    } else {
+        crate::fastmath::sin_cos(half_advance_rad)
+    };
+    let middle = PhaseKinematics::from_sin_cos(
+        wave,
+        start.sin_phase * cos_half + start.cos_phase * sin_half,
+        start.cos_phase * cos_half - start.sin_phase * sin_half,
+    );
+    let end = PhaseKinematics::new(wave, end_phase);
+    let end_stroke = stroke.sin_cos(end.cos_phase);
+    *memo = TimeResolvedMemo {
+        phase_rad: end_phase,
+        phase: end,
+        stroke_controls_rad,
+        sin_cos_stroke: end_stroke,
+        half_advance_rad,
+        sin_cos_half_advance: (sin_half, cos_half),
+    };
+    let wings = [
+        start.wing_state(&stroke, start_stroke),
+        middle.wing_state(
+            &stroke,
+            sin_cos_near(
+                stroke.angle_rad(start.cos_phase),
+                start_stroke,
+                stroke.angle_rad(middle.cos_phase),
+            ),
+        ),
+        end.wing_state(&stroke, end_stroke),
+    ];
+    // The attitude's sine and cosine, once for the wind and the body: the
+    // later stages' attitudes differ from the start's by a small increment.
+    let theta_start = state.theta_rad;
+    let sin_cos_theta_start = crate::fastmath::sin_cos(theta_start);
+    let mut next = rk4(state, dt, |stage, s| {
         let [start, middle, end] = &wings;
-        let wing = match stage {
-            Stage::Start => start,
-            Stage::Middle => middle,
-            Stage::End => end,
+        let (wing, sin_cos_theta) = match stage {
+            Stage::Start => (start, sin_cos_theta_start),
+            Stage::Middle => (
+                middle,
+                sin_cos_near(theta_start, sin_cos_theta_start, s.theta_rad),
+            ),
+            Stage::End => (
+                end,
+                sin_cos_near(theta_start, sin_cos_theta_start, s.theta_rad),
+            ),
         };
-        // The attitude's sine and cosine, once for the wind and the body.
-        let sin_cos_theta = crate::fastmath::sin_cos(s.theta_rad);
         let aero = model.forces_for_wing(s, inputs, geometry, wing, sin_cos_theta);
         model.rates_with_forces_at(s, inputs, &aero, sin_cos_theta)
-    })
+    });
+    // The combination's value, wrapped: the phase of the end kinematics.
+    next.phase_rad = end_phase;
+    next
 }
 
 /// The averaged model's RK4 step, in a frame of its own (its per-node
@@ -216,4 +398,113 @@ fn first_non_finite_input<T: Real>(inputs: &Inputs<T>) -> Option<ParamField> {
     .into_iter()
     .find(|(value, _)| !value.is_finite())
     .map(|(_, field)| field)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::{ModelOptions, Params};
+
+    fn hover<T: Real>() -> (Model<T>, Inputs<T>) {
+        let mut params = Params::<T>::drosophila();
+        params.options = ModelOptions::FIRMWARE;
+        let model = Model::new(params).unwrap();
+        let trim = model.trim().unwrap();
+        (model, Inputs::with_controls(trim.controls))
+    }
+
+    fn memo_changes_nothing<T: Real>() {
+        let (model, mut inputs) = hover::<T>();
+        let dt = T::one() / (T::of(40.0) * inputs.controls.frequency_hz);
+        let mut with_memo = State {
+            q_rad_s: T::of(1.0),
+            u_m_s: T::of(0.05),
+            phase_rad: T::of(6.2),
+            ..State::default()
+        };
+        let mut without = with_memo;
+        let mut memo = TimeResolvedMemo::default();
+        for k in 0..300 {
+            // A control change part-way and a shorter step now and then.
+            if k == 150 {
+                inputs.controls.stroke_offset_rad += T::of(0.01);
+            }
+            let h = if k % 37 == 0 { dt * T::of(0.5) } else { dt };
+            step_with_memo(
+                &model,
+                Fidelity::TimeResolved,
+                &mut with_memo,
+                &inputs,
+                h,
+                &mut memo,
+            )
+            .unwrap();
+            model
+                .step(Fidelity::TimeResolved, &mut without, &inputs, h)
+                .unwrap();
+            assert_eq!(with_memo.to_array(), without.to_array(), "step {k}");
+            // The memo holds the next step's start.
+            assert!(same_value(memo.phase_rad, with_memo.phase_rad));
+        }
+    }
+
+    #[test]
+    fn the_time_resolved_memo_changes_no_bit() {
+        memo_changes_nothing::<f32>();
+        memo_changes_nothing::<f64>();
+    }
+
+    #[test]
+    fn sin_cos_near_is_within_a_few_roundings() {
+        let mut worst64 = 0.0f64;
+        let mut worst32 = 0.0f64;
+        for i in 0..=600 {
+            let base = -3.0 + 0.01 * f64::from(i);
+            let (base32, near32) = (base as f32, crate::fastmath::sin_cos(base as f32));
+            let near64 = crate::fastmath::sin_cos(base);
+            for j in -40..=40 {
+                let x = base + 0.3 * f64::from(j) / 40.0 + 1e-9;
+                let (s, c) = sin_cos_near(base, near64, x);
+                worst64 = worst64
+                    .max((s - libm::sin(x)).abs())
+                    .max((c - libm::cos(x)).abs());
+                let x32 = x as f32;
+                let (s, c) = sin_cos_near(base32, near32, x32);
+                let exact = f64::from(x32);
+                worst32 = worst32
+                    .max((f64::from(s) - libm::sin(exact)).abs())
+                    .max((f64::from(c) - libm::cos(exact)).abs());
+            }
+        }
+        assert!(worst64 < 4e-16, "f64 {worst64:e}");
+        assert!(worst32 < 4e-7, "f32 {worst32:e}");
+        // Farther than 0.3 rad: sin_cos itself.
+        assert_eq!(
+            sin_cos_near(0.0, (0.0, 1.0), 1.0f64),
+            crate::fastmath::sin_cos(1.0)
+        );
+    }
+
+    #[test]
+    fn floor_of_is_floor() {
+        let mut x = 1e-30f64;
+        while x < 1e10 {
+            for v in [x, -x, x + 0.5, x.next_up(), (x as f32).into()] {
+                assert_eq!(floor_of(v).to_bits(), v.floor().to_bits(), "{v:e}");
+                let v32 = v as f32;
+                assert_eq!(floor_of(v32).to_bits(), v32.floor().to_bits(), "{v32:e}");
+            }
+            x *= 1.07;
+        }
+        for v in [
+            0.0f64,
+            -0.0,
+            0.999_999_999_999_999_9,
+            4_194_303.5,
+            4_194_304.0,
+        ] {
+            assert_eq!(floor_of(v).to_bits(), v.floor().to_bits(), "{v:e}");
+        }
+        assert!(floor_of(f64::NAN).is_nan());
+    }
 }

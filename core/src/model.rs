@@ -176,6 +176,11 @@ impl<T: Real> Model<T> {
         }
     }
 
+    /// The wing-pitch waveform.
+    pub(crate) fn pitch_wave(&self) -> &PitchWave<T> {
+        &self.pitch_wave
+    }
+
     /// Wing stroke and pitch angles at phase `psi` (rad) for `controls`.
     pub fn wing_state(&self, controls: &Controls<T>, phase_rad: T) -> WingState<T> {
         wing_state(controls, &self.pitch_wave, phase_rad)
@@ -283,7 +288,9 @@ impl<T: Real> Model<T> {
     }
 
     /// The air-relative motion the wings see: the body's through the gust,
-    /// and with the induced inflow when the option is on.
+    /// and with the induced inflow when the option is on (out of line: the
+    /// common case without it stays a few instructions).
+    #[inline(always)]
     fn wing_motion(
         &self,
         state: &State<T>,
@@ -295,8 +302,20 @@ impl<T: Real> Model<T> {
         if self.params.options.inflow == InducedInflow::None {
             return motion;
         }
+        self.with_induced_inflow(state, inputs, geometry, &motion)
+    }
+
+    /// `motion` with the induced inflow at `state` added.
+    #[inline(never)]
+    fn with_induced_inflow(
+        &self,
+        state: &State<T>,
+        inputs: &Inputs<T>,
+        geometry: &WingGeometry<T>,
+        motion: &AirRelativeMotion<T>,
+    ) -> AirRelativeMotion<T> {
         let (inflow, _) = self.solve_inflow(state, inputs, geometry);
-        self.disk(&inputs.controls).apply(&motion, &inflow)
+        self.disk(&inputs.controls).apply(motion, &inflow)
     }
 
     /// Fills `frames` with the frames of every tabled phase node for

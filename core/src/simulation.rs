@@ -95,6 +95,8 @@ pub struct Simulation<T> {
     state: State<T>,
     time_s: T,
     internal_step_s: T,
+    /// The time-resolved step's wing kinematics for the next step.
+    time_resolved_memo: crate::integration::TimeResolvedMemo<T>,
 }
 
 impl<T: Real> Simulation<T> {
@@ -130,6 +132,7 @@ impl<T: Real> Simulation<T> {
             state: initial,
             time_s: T::zero(),
             internal_step_s,
+            time_resolved_memo: Default::default(),
         })
     }
 
@@ -262,7 +265,14 @@ impl<T: Real> Simulation<T> {
         }
         let before = self.state;
         let mut after = before;
-        self.model.step(self.fidelity, &mut after, &inputs, dt)?;
+        crate::integration::step_with_memo(
+            &self.model,
+            self.fidelity,
+            &mut after,
+            &inputs,
+            dt,
+            &mut self.time_resolved_memo,
+        )?;
         self.haltere.observe(self.fidelity, &before, &after, dt);
         self.state = after;
         self.time_s += dt;

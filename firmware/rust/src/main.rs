@@ -285,6 +285,18 @@ fn bench(out: &mut Out) -> Option<()> {
     .ok()?;
     let step_stack = step_stack_bytes(&mut flapping)?;
     writeln!(out, "# step_stack_bytes time_resolved {step_stack}").ok()?;
+    // The time-resolved step as the simulation takes it, which carries the
+    // end-of-step wing kinematics to the next step.
+    let t0 = SYST::get_current();
+    for _ in 0..200 {
+        flapping.step(&Default::default(), dt).ok()?;
+    }
+    writeln!(
+        out,
+        "# ticks_per_step simulation_time_resolved_haltere be3 {}",
+        ticks_since(t0) / 200
+    )
+    .ok()?;
     Some(())
 }
 

@@ -232,7 +232,7 @@ impl<T> PartialEq for TimeResolvedMemo<T> {
 /// Whether `a` and `b` are the same finite value, sign of zero included
 /// (for memo keys: NaN matches nothing).
 #[inline(always)]
-fn same_value<T: Real>(a: T, b: T) -> bool {
+pub(crate) fn same_value<T: Real>(a: T, b: T) -> bool {
     a == b && a.is_sign_negative() == b.is_sign_negative()
 }
 
@@ -252,6 +252,24 @@ fn sin_cos_near<T: Real>(base_rad: T, sin_cos_base: (T, T), x: T) -> (T, T) {
         sin_base * cos_delta + cos_base * sin_delta,
         cos_base * cos_delta - sin_base * sin_delta,
     )
+}
+
+/// [`crate::fastmath::sin_cos`] out of line: one copy for the five of a
+/// time-resolved step (flash).
+#[inline(never)]
+fn sin_cos_outlined<T: Real>(x: T) -> (T, T) {
+    crate::fastmath::sin_cos(x)
+}
+
+/// [`PhaseKinematics::from_sin_cos`] out of line: one copy for the three
+/// phases of a time-resolved step.
+#[inline(never)]
+fn phase_kinematics_at<T: Real>(
+    wave: &crate::kinematics::PitchWave<T>,
+    sin_phase: T,
+    cos_phase: T,
+) -> PhaseKinematics<T> {
+    PhaseKinematics::from_sin_cos(wave, sin_phase, cos_phase)
 }
 
 /// The time-resolved model's RK4 step, in a frame of its own. The wing
@@ -283,7 +301,8 @@ fn time_resolved_rk4<T: Real>(
     let start = if start_known {
         memo.phase
     } else {
-        PhaseKinematics::new(wave, state.phase_rad)
+        let (sin_phase, cos_phase) = sin_cos_outlined(state.phase_rad);
+        phase_kinematics_at(wave, sin_phase, cos_phase)
     };
     let start_stroke = if start_known
         && same_value(memo.stroke_controls_rad.0, stroke_controls_rad.0)
@@ -291,21 +310,22 @@ fn time_resolved_rk4<T: Real>(
     {
         memo.sin_cos_stroke
     } else {
-        stroke.sin_cos(start.cos_phase)
+        sin_cos_outlined(stroke.angle_rad(start.cos_phase))
     };
     let half_advance_rad = phase_rate * dt * T::of(0.5);
     let (sin_half, cos_half) = if same_value(memo.half_advance_rad, half_advance_rad) {
         memo.sin_cos_half_advance
     } else {
-        crate::fastmath::sin_cos(half_advance_rad)
+        sin_cos_outlined(half_advance_rad)
     };
-    let middle = PhaseKinematics::from_sin_cos(
+    let middle = phase_kinematics_at(
         wave,
         start.sin_phase * cos_half + start.cos_phase * sin_half,
         start.cos_phase * cos_half - start.sin_phase * sin_half,
     );
-    let end = PhaseKinematics::new(wave, end_phase);
-    let end_stroke = stroke.sin_cos(end.cos_phase);
+    let (sin_end, cos_end) = sin_cos_outlined(end_phase);
+    let end = phase_kinematics_at(wave, sin_end, cos_end);
+    let end_stroke = sin_cos_outlined(stroke.angle_rad(end.cos_phase));
     *memo = TimeResolvedMemo {
         phase_rad: end_phase,
         phase: end,
@@ -334,12 +354,8 @@ fn time_resolved_rk4<T: Real>(
         let [start, middle, end] = &wings;
         let (wing, sin_cos_theta) = match stage {
             Stage::Start => (start, sin_cos_theta_start),
-            Stage::Middle => (
-                middle,
-                sin_cos_near(theta_start, sin_cos_theta_start, s.theta_rad),
-            ),
-            Stage::End => (
-                end,
+            later => (
+                if later == Stage::Middle { middle } else { end },
                 sin_cos_near(theta_start, sin_cos_theta_start, s.theta_rad),
             ),
         };
@@ -380,24 +396,34 @@ fn averaged_rk4<T: Real>(
     }
 }
 
-/// The first input that is NaN or infinite, if any.
+/// The first input that is NaN or infinite, if any (tested one by one,
+/// without building a table of them: this runs every step).
+#[inline(always)]
 fn first_non_finite_input<T: Real>(inputs: &Inputs<T>) -> Option<ParamField> {
     use crate::params::ParamField as F;
     let c = &inputs.controls;
-    [
-        (c.frequency_hz, F::Frequency),
-        (c.stroke_amplitude_rad, F::StrokeAmplitude),
-        (c.stroke_plane_angle_rad, F::StrokePlaneAngle),
-        (c.stroke_offset_rad, F::StrokeOffset),
-        (inputs.gust.horizontal_m_s, F::GustHorizontal),
-        (inputs.gust.vertical_m_s, F::GustVertical),
-        (inputs.external.force_x_n, F::ExternalForceX),
-        (inputs.external.force_z_n, F::ExternalForceZ),
-        (inputs.external.moment_n_m, F::ExternalMoment),
-    ]
-    .into_iter()
-    .find(|(value, _)| !value.is_finite())
-    .map(|(_, field)| field)
+    let checks = || {
+        finite(c.frequency_hz, F::Frequency)?;
+        finite(c.stroke_amplitude_rad, F::StrokeAmplitude)?;
+        finite(c.stroke_plane_angle_rad, F::StrokePlaneAngle)?;
+        finite(c.stroke_offset_rad, F::StrokeOffset)?;
+        finite(inputs.gust.horizontal_m_s, F::GustHorizontal)?;
+        finite(inputs.gust.vertical_m_s, F::GustVertical)?;
+        finite(inputs.external.force_x_n, F::ExternalForceX)?;
+        finite(inputs.external.force_z_n, F::ExternalForceZ)?;
+        finite(inputs.external.moment_n_m, F::ExternalMoment)
+    };
+    checks().err()
+}
+
+/// `Err(field)` when `value` is NaN or infinite.
+#[inline(always)]
+fn finite<T: Real>(value: T, field: ParamField) -> Result<(), ParamField> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(field)
+    }
 }
 
 #[cfg(test)]

@@ -17,7 +17,7 @@
 
 use crate::body::{ExternalLoads, Gust, Inputs, State};
 use crate::haltere::{Haltere, HaltereConfig};
-use crate::integration::StepError;
+use crate::integration::{same_value, StepError};
 use crate::kinematics::Controls;
 use crate::model::{Fidelity, Model};
 use crate::real::Real;
@@ -95,8 +95,36 @@ pub struct Simulation<T> {
     state: State<T>,
     time_s: T,
     internal_step_s: T,
-    /// The time-resolved step's wing kinematics for the next step.
-    time_resolved_memo: crate::integration::TimeResolvedMemo<T>,
+    /// What a step leaves for the next.
+    memo: StepMemo<T>,
+}
+
+/// What a step leaves for the next: memos of pure functions of their keys,
+/// so a simulation steps to the same bits with or without them (and they
+/// are no part of its value: any two compare equal).
+#[derive(Clone, Copy, Debug)]
+struct StepMemo<T> {
+    /// The time-resolved step's wing kinematics at its end.
+    time_resolved: crate::integration::TimeResolvedMemo<T>,
+    /// `(dt, f)` (s, Hz) of the last step found within the work bounds
+    /// (their comparisons are in `f64`, a software routine on a
+    /// single-precision FPU).
+    within_bounds: Option<(T, T)>,
+}
+
+impl<T: Real> Default for StepMemo<T> {
+    fn default() -> Self {
+        StepMemo {
+            time_resolved: Default::default(),
+            within_bounds: None,
+        }
+    }
+}
+
+impl<T> PartialEq for StepMemo<T> {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl<T: Real> Simulation<T> {
@@ -132,7 +160,7 @@ impl<T: Real> Simulation<T> {
             state: initial,
             time_s: T::zero(),
             internal_step_s,
-            time_resolved_memo: Default::default(),
+            memo: StepMemo::default(),
         })
     }
 
@@ -255,13 +283,23 @@ impl<T: Real> Simulation<T> {
         let inputs = self.inputs(disturbances);
         // Non-finite values are left to the model's own checks below.
         let frequency_hz = inputs.controls.frequency_hz;
-        if dt.is_finite()
-            && (dt.to_f64() > MAX_INTERNAL_STEP_S
-                || (self.fidelity == Fidelity::TimeResolved
-                    && frequency_hz.is_finite()
-                    && !resolves_wingbeat(frequency_hz, dt)))
-        {
-            return Err(StepError::StepTooLong);
+        let checked = self
+            .memo
+            .within_bounds
+            .is_some_and(|(step_s, f)| same_value(step_s, dt) && same_value(f, frequency_hz));
+        if !checked {
+            if dt.is_finite()
+                && (dt.to_f64() > MAX_INTERNAL_STEP_S
+                    || (self.fidelity == Fidelity::TimeResolved
+                        && frequency_hz.is_finite()
+                        && !resolves_wingbeat(frequency_hz, dt)))
+            {
+                return Err(StepError::StepTooLong);
+            }
+            // Non-finite values fail the model's checks below, every time.
+            if dt.is_finite() && frequency_hz.is_finite() {
+                self.memo.within_bounds = Some((dt, frequency_hz));
+            }
         }
         let before = self.state;
         let mut after = before;
@@ -271,7 +309,7 @@ impl<T: Real> Simulation<T> {
             &mut after,
             &inputs,
             dt,
-            &mut self.time_resolved_memo,
+            &mut self.memo.time_resolved,
         )?;
         self.haltere.observe(self.fidelity, &before, &after, dt);
         self.state = after;
@@ -377,5 +415,51 @@ fn steps_per_wingbeat<T: Real>(frequency_hz: T, internal_step_s: T) -> u32 {
         steps.min(f64::from(u32::MAX)) as u32
     } else {
         1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::{ModelOptions, Params};
+
+    fn memos_change_no_bit<T: Real>(fidelity: Fidelity) {
+        let mut params = Params::<T>::drosophila();
+        params.options = ModelOptions::FIRMWARE;
+        let model = Model::new(params).unwrap();
+        let trim = model.trim().unwrap();
+        let dt = Simulation::default_step_s(fidelity, trim.controls.frequency_hz);
+        let start = State {
+            q_rad_s: T::of(1.0),
+            u_m_s: T::of(0.05),
+            ..State::default()
+        };
+        let haltere = HaltereConfig::pitch_rate(T::of(0.02));
+        let mut sim = Simulation::new(model.clone(), fidelity, haltere, start, dt).unwrap();
+        let calm = Disturbances::default();
+        for k in 0..300 {
+            let inputs = sim.inputs(&calm);
+            let mut expected = *sim.state();
+            model.step(fidelity, &mut expected, &inputs, dt).unwrap();
+            sim.step(&calm, dt).unwrap();
+            assert_eq!(sim.state().to_array(), expected.to_array(), "step {k}");
+        }
+        // The bounds are still checked once a step has passed them.
+        let before = sim.clone();
+        assert_eq!(sim.step(&calm, T::of(1.0)), Err(StepError::StepTooLong));
+        assert_eq!(
+            sim.step(&calm, T::of(f64::NAN)),
+            Err(StepError::InvalidTimeStep)
+        );
+        assert_eq!(sim, before);
+        sim.step(&calm, dt).unwrap();
+    }
+
+    #[test]
+    fn simulation_memos_change_no_bit() {
+        for fidelity in [Fidelity::TimeResolved, Fidelity::Averaged] {
+            memos_change_no_bit::<f32>(fidelity);
+            memos_change_no_bit::<f64>(fidelity);
+        }
     }
 }

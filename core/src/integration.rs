@@ -10,7 +10,10 @@
 //! it is finite, so a failed step leaves the state exactly as it was.
 
 use crate::body::{Inputs, State, StateRate};
-use crate::kinematics::{PhaseKinematics, StrokeKinematics};
+use crate::kinematics::{
+    sin_cos_near, sin_cos_outlined, PhaseKinematics, PitchWave, SeededPhaseKinematics,
+    StrokeKinematics,
+};
 use crate::model::{Fidelity, Model};
 use crate::params::{ParamError, ParamField};
 use crate::real::Real;
@@ -133,7 +136,9 @@ pub(crate) fn check<T: Real>(state: &State<T>, inputs: &Inputs<T>, dt: T) -> Res
 
 /// Advances `state` by one RK4 step of `dt` (s) of `model` under
 /// `fidelity`, with `inputs` held constant (behind [`Model::step`]). On error
-/// the state is left untouched.
+/// the state is left untouched. Out of line, so that its callers stay
+/// small (and are not inlined and unrolled around it).
+#[inline(never)]
 pub(crate) fn step<T: Real>(
     model: &Model<T>,
     fidelity: Fidelity,
@@ -152,7 +157,8 @@ pub(crate) fn step<T: Real>(
 }
 
 /// [`step`] with the time-resolved wing kinematics memo of the caller (the
-/// same result, to the bit).
+/// same result, to the bit). Out of line: one copy for every caller.
+#[inline(never)]
 pub(crate) fn step_with_memo<T: Real>(
     model: &Model<T>,
     fidelity: Fidelity,
@@ -167,15 +173,11 @@ pub(crate) fn step_with_memo<T: Real>(
     // in advance: three phases for the time-resolved model, and the phase
     // nodes (once for all four stages) for the averaged one.
     let geometry = model.geometry(&inputs.controls);
-    let next = match fidelity {
-        // Wrapped already (the phase its end kinematics are for).
+    let mut next = match fidelity {
         Fidelity::TimeResolved => time_resolved_rk4(model, state, inputs, &geometry, dt, memo),
-        Fidelity::Averaged => {
-            let mut next = averaged_rk4(model, state, inputs, &geometry, dt);
-            next.phase_rad = wrap_phase(next.phase_rad);
-            next
-        }
+        Fidelity::Averaged => averaged_rk4(model, state, inputs, &geometry, dt),
     };
+    next.phase_rad = wrap_phase(next.phase_rad);
     if !next.is_finite() {
         return Err(StepError::Diverged);
     }
@@ -183,20 +185,13 @@ pub(crate) fn step_with_memo<T: Real>(
     Ok(())
 }
 
-/// Wing kinematics a time-resolved step leaves for the next one: the end
-/// of a step is the start of the next at the same phase, and the half
-/// advance is the same while the frequency and the step are. A pure memo:
-/// every entry is a function of its key alone, so a step with it gives the
-/// same bits as one without, and it compares equal to any other.
+/// What a time-resolved step leaves for the next: the sine and cosine of
+/// half the phase advance, the same while the frequency and the step are. A
+/// pure memo (a step gives the same bits with it as without), so it
+/// compares equal to any other.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct TimeResolvedMemo<T> {
-    /// Phase (rad) of `phase` and `sin_cos_stroke`; NaN when empty.
-    phase_rad: T,
-    phase: PhaseKinematics<T>,
-    /// `(phi_off, Phi)` (rad) `sin_cos_stroke` was computed for.
-    stroke_controls_rad: (T, T),
-    sin_cos_stroke: (T, T),
-    /// Half the phase advance of a step (rad) of `sin_cos_half_advance`.
+    /// Half the phase advance of a step (rad); NaN when empty.
     half_advance_rad: T,
     sin_cos_half_advance: (T, T),
 }
@@ -205,16 +200,6 @@ impl<T: Real> Default for TimeResolvedMemo<T> {
     fn default() -> Self {
         let empty = T::of(f64::NAN);
         TimeResolvedMemo {
-            phase_rad: empty,
-            phase: PhaseKinematics {
-                sin_phase: empty,
-                cos_phase: empty,
-                pitch_rad: empty,
-                sin_pitch: empty,
-                cos_pitch: empty,
-            },
-            stroke_controls_rad: (empty, empty),
-            sin_cos_stroke: (empty, empty),
             half_advance_rad: empty,
             sin_cos_half_advance: (empty, empty),
         }
@@ -236,46 +221,32 @@ pub(crate) fn same_value<T: Real>(a: T, b: T) -> bool {
     a == b && a.is_sign_negative() == b.is_sign_negative()
 }
 
-/// `(sin x, cos x)` from those of a nearby `base` (rad) by angle addition,
-/// the difference by the short series when it is within 0.3 rad (else
-/// directly): within a few rounding errors of [`crate::fastmath::sin_cos`]
-/// (tested: 4e-7 absolute in `f32`, 4e-16 in `f64`, against `libm`).
-#[inline(always)]
-fn sin_cos_near<T: Real>(base_rad: T, sin_cos_base: (T, T), x: T) -> (T, T) {
-    let delta = x - base_rad;
-    if !(delta.abs() <= T::of(0.3)) {
-        return crate::fastmath::sin_cos(x);
-    }
-    let (sin_base, cos_base) = sin_cos_base;
-    let (sin_delta, cos_delta) = crate::fastmath::sin_cos_short(delta);
-    (
-        sin_base * cos_delta + cos_base * sin_delta,
-        cos_base * cos_delta - sin_base * sin_delta,
-    )
-}
-
-/// [`crate::fastmath::sin_cos`] out of line: one copy for the five of a
-/// time-resolved step (flash).
+/// [`PhaseKinematics::seeded`] out of line.
 #[inline(never)]
-fn sin_cos_outlined<T: Real>(x: T) -> (T, T) {
-    crate::fastmath::sin_cos(x)
-}
-
-/// [`PhaseKinematics::from_sin_cos`] out of line: one copy for the three
-/// phases of a time-resolved step.
-#[inline(never)]
-fn phase_kinematics_at<T: Real>(
-    wave: &crate::kinematics::PitchWave<T>,
+fn seeded_kinematics<T: Real>(
+    wave: &PitchWave<T>,
     sin_phase: T,
     cos_phase: T,
-) -> PhaseKinematics<T> {
-    PhaseKinematics::from_sin_cos(wave, sin_phase, cos_phase)
+) -> SeededPhaseKinematics<T> {
+    PhaseKinematics::seeded(wave, sin_phase, cos_phase)
+}
+
+/// [`PhaseKinematics::near`] out of line (one copy for the middle and end).
+#[inline(never)]
+fn nearby_kinematics<T: Real>(
+    wave: &PitchWave<T>,
+    base: &SeededPhaseKinematics<T>,
+    sin_phase: T,
+    cos_phase: T,
+) -> SeededPhaseKinematics<T> {
+    PhaseKinematics::near(wave, base, sin_phase, cos_phase)
 }
 
 /// The time-resolved model's RK4 step, in a frame of its own. The wing
-/// kinematics at the start come from `memo` when it holds them; those at the
-/// middle are the start's phase rotated by half the advance; those at the
-/// end are at the phase the step commits, and are left in `memo`.
+/// kinematics are evaluated at the start; those at the middle and the end
+/// are derived, each from the one before: the phase rotated by half the
+/// advance, the pitch and stroke angles' sines and cosines by addition
+/// formulas (within a few roundings of evaluating them afresh).
 #[inline(never)]
 fn time_resolved_rk4<T: Real>(
     model: &Model<T>,
@@ -288,69 +259,48 @@ fn time_resolved_rk4<T: Real>(
     let controls = &inputs.controls;
     let wave = model.pitch_wave();
     let stroke = StrokeKinematics::new(controls);
-    let stroke_controls_rad = (controls.stroke_offset_rad, controls.stroke_amplitude_rad);
-    // The phase the RK4 combination commits: every stage's phase rate is
-    // 2 pi f, summed as `rk4` sums the stages.
-    let phase_rate = T::two_pi() * controls.frequency_hz;
-    let two = T::of(2.0);
-    let slope = phase_rate + two * phase_rate + two * phase_rate + phase_rate;
-    let end_phase_unwrapped = state.phase_rad + dt / T::of(6.0) * slope;
-    let end_phase = wrap_phase(end_phase_unwrapped);
-
-    let start_known = same_value(memo.phase_rad, state.phase_rad);
-    let start = if start_known {
-        memo.phase
-    } else {
-        let (sin_phase, cos_phase) = sin_cos_outlined(state.phase_rad);
-        phase_kinematics_at(wave, sin_phase, cos_phase)
-    };
-    let start_stroke = if start_known
-        && same_value(memo.stroke_controls_rad.0, stroke_controls_rad.0)
-        && same_value(memo.stroke_controls_rad.1, stroke_controls_rad.1)
-    {
-        memo.sin_cos_stroke
-    } else {
-        sin_cos_outlined(stroke.angle_rad(start.cos_phase))
-    };
-    let half_advance_rad = phase_rate * dt * T::of(0.5);
+    let half_advance_rad = T::two_pi() * controls.frequency_hz * dt * T::of(0.5);
     let (sin_half, cos_half) = if same_value(memo.half_advance_rad, half_advance_rad) {
         memo.sin_cos_half_advance
     } else {
-        sin_cos_outlined(half_advance_rad)
+        let sin_cos = sin_cos_outlined(half_advance_rad);
+        *memo = TimeResolvedMemo {
+            half_advance_rad,
+            sin_cos_half_advance: sin_cos,
+        };
+        sin_cos
     };
-    let middle = phase_kinematics_at(
-        wave,
-        start.sin_phase * cos_half + start.cos_phase * sin_half,
-        start.cos_phase * cos_half - start.sin_phase * sin_half,
+    let advanced = |(sin_phase, cos_phase): (T, T)| {
+        (
+            sin_phase * cos_half + cos_phase * sin_half,
+            cos_phase * cos_half - sin_phase * sin_half,
+        )
+    };
+    let start_phase = sin_cos_outlined(state.phase_rad);
+    let middle_phase = advanced(start_phase);
+    let end_phase = advanced(middle_phase);
+    let start = seeded_kinematics(wave, start_phase.0, start_phase.1);
+    let middle = nearby_kinematics(wave, &start, middle_phase.0, middle_phase.1);
+    let end = nearby_kinematics(wave, &middle, end_phase.0, end_phase.1);
+    let start_stroke_rad = stroke.angle_rad(start_phase.1);
+    let middle_stroke_rad = stroke.angle_rad(middle_phase.1);
+    let start_stroke = sin_cos_outlined(start_stroke_rad);
+    let middle_stroke = sin_cos_near(start_stroke_rad, start_stroke, middle_stroke_rad);
+    let end_stroke = sin_cos_near(
+        middle_stroke_rad,
+        middle_stroke,
+        stroke.angle_rad(end_phase.1),
     );
-    let (sin_end, cos_end) = sin_cos_outlined(end_phase);
-    let end = phase_kinematics_at(wave, sin_end, cos_end);
-    let end_stroke = sin_cos_outlined(stroke.angle_rad(end.cos_phase));
-    *memo = TimeResolvedMemo {
-        phase_rad: end_phase,
-        phase: end,
-        stroke_controls_rad,
-        sin_cos_stroke: end_stroke,
-        half_advance_rad,
-        sin_cos_half_advance: (sin_half, cos_half),
-    };
     let wings = [
-        start.wing_state(&stroke, start_stroke),
-        middle.wing_state(
-            &stroke,
-            sin_cos_near(
-                stroke.angle_rad(start.cos_phase),
-                start_stroke,
-                stroke.angle_rad(middle.cos_phase),
-            ),
-        ),
-        end.wing_state(&stroke, end_stroke),
+        start.kinematics.wing_state(&stroke, start_stroke),
+        middle.kinematics.wing_state(&stroke, middle_stroke),
+        end.kinematics.wing_state(&stroke, end_stroke),
     ];
     // The attitude's sine and cosine, once for the wind and the body: the
     // later stages' attitudes differ from the start's by a small increment.
     let theta_start = state.theta_rad;
     let sin_cos_theta_start = crate::fastmath::sin_cos(theta_start);
-    let mut next = rk4(state, dt, |stage, s| {
+    rk4(state, dt, |stage, s| {
         let [start, middle, end] = &wings;
         let (wing, sin_cos_theta) = match stage {
             Stage::Start => (start, sin_cos_theta_start),
@@ -361,10 +311,7 @@ fn time_resolved_rk4<T: Real>(
         };
         let aero = model.forces_for_wing(s, inputs, geometry, wing, sin_cos_theta);
         model.rates_with_forces_at(s, inputs, &aero, sin_cos_theta)
-    });
-    // The combination's value, wrapped: the phase of the end kinematics.
-    next.phase_rad = end_phase;
-    next
+    })
 }
 
 /// The averaged model's RK4 step, in a frame of its own (its per-node
@@ -469,8 +416,6 @@ mod tests {
                 .step(Fidelity::TimeResolved, &mut without, &inputs, h)
                 .unwrap();
             assert_eq!(with_memo.to_array(), without.to_array(), "step {k}");
-            // The memo holds the next step's start.
-            assert!(same_value(memo.phase_rad, with_memo.phase_rad));
         }
     }
 

@@ -156,12 +156,26 @@ impl<T: Real> PitchWave<T> {
         }
     }
 
+    /// `C_r sin(psi + delta_r)` (-) at a phase given by its `(sin psi, cos psi)`.
+    #[inline(always)]
+    fn shape_argument(&self, sin_phase: T, cos_phase: T) -> T {
+        let (sin_d, cos_d) = self.phase_shift;
+        let shifted = sin_phase * cos_d + cos_phase * sin_d; // sin(psi + delta_r)
+        self.shape * shifted
+    }
+
+    /// `(pi/2 - eta)` (rad) for `tanh(C_r sin(psi + delta_r))`.
+    #[inline(always)]
+    fn tilt_of_tanh(&self, shape_tanh: T) -> T {
+        self.half_range_rad * shape_tanh * self.inverse_tanh_shape
+    }
+
     /// `(pi/2 - eta)` (rad) at a phase given by its `(sin psi, cos psi)`.
     #[inline(always)]
     fn tilt_from_vertical(&self, sin_phase: T, cos_phase: T) -> T {
-        let (sin_d, cos_d) = self.phase_shift;
-        let shifted = sin_phase * cos_d + cos_phase * sin_d; // sin(psi + delta_r)
-        self.half_range_rad * crate::fastmath::tanh(self.shape * shifted) * self.inverse_tanh_shape
+        self.tilt_of_tanh(crate::fastmath::tanh(
+            self.shape_argument(sin_phase, cos_phase),
+        ))
     }
 
     /// Wing pitch `eta(psi)` (rad).
@@ -229,6 +243,155 @@ impl<T: Real> PhaseKinematics<T> {
     }
 }
 
+/// [`PhaseKinematics`] with the intermediate values the kinematics of a
+/// nearby phase can be derived from ([`PhaseKinematics::seeded`],
+/// [`PhaseKinematics::near`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeededPhaseKinematics<T> {
+    /// The kinematics.
+    pub kinematics: PhaseKinematics<T>,
+    /// `C_r sin(psi + delta_r)` (-).
+    shape_argument: T,
+    /// `tanh(C_r sin(psi + delta_r))` (-).
+    shape_tanh: T,
+    /// `pi/2 - eta` (rad).
+    tilt_rad: T,
+}
+
+/// Taylor coefficients of `tanh(x)/x` in `x^2` (Abramowitz & Stegun 4.5.64,
+/// `2^2n (2^2n - 1) B_2n / (2n)!`), for `|x| <= 0.2`: `f32` takes the first
+/// 5 (first omitted term below 2e-10), `f64` all 10 (below 1e-18).
+#[allow(clippy::excessive_precision)]
+const TANH_SERIES: [f64; 10] = [
+    1.0,
+    -0.333_333_333_333_333_33,
+    0.133_333_333_333_333_33,
+    -0.053_968_253_968_253_968,
+    0.021_869_488_536_155_203,
+    -0.008_863_235_529_902_197,
+    0.003_592_128_036_572_481,
+    -0.001_455_834_387_051_318_3,
+    0.000_590_027_440_945_586,
+    -0.000_239_129_114_243_552_48,
+];
+
+/// Largest `|x|` of [`TANH_SERIES`].
+const TANH_SERIES_RANGE: f64 = 0.2;
+
+/// `tanh(x)` for `|x| <= 0.2` by [`TANH_SERIES`].
+#[inline(always)]
+fn tanh_small<T: Real>(x: T) -> T {
+    let terms = if T::eps().to_f64() < 1e-10 { 10 } else { 5 };
+    let x2 = x * x;
+    let mut sum = T::zero();
+    for coefficient in TANH_SERIES.iter().take(terms).rev() {
+        sum = sum * x2 + T::of(*coefficient);
+    }
+    x * sum
+}
+
+/// [`crate::fastmath::sin_cos`] out of line: one copy for the many calls
+/// of a time-resolved step and the fallbacks of [`sin_cos_near`] (flash).
+#[inline(never)]
+pub(crate) fn sin_cos_outlined<T: Real>(x: T) -> (T, T) {
+    crate::fastmath::sin_cos(x)
+}
+
+/// `(sin x, cos x)` from those of a nearby `base` (rad) by angle addition,
+/// the difference by the short series when it is within 0.3 rad (else
+/// directly): within a few roundings of [`crate::fastmath::sin_cos`]
+/// (tested: 4e-7 absolute in `f32`, 4e-16 in `f64`, against `libm`).
+#[inline(always)]
+pub(crate) fn sin_cos_near<T: Real>(base_rad: T, sin_cos_base: (T, T), x: T) -> (T, T) {
+    let delta = x - base_rad;
+    if !(delta.abs() <= T::of(0.3)) {
+        return sin_cos_outlined(x);
+    }
+    let (sin_base, cos_base) = sin_cos_base;
+    let (sin_delta, cos_delta) = crate::fastmath::sin_cos_short(delta);
+    (
+        sin_base * cos_delta + cos_base * sin_delta,
+        cos_base * cos_delta - sin_base * sin_delta,
+    )
+}
+
+impl<T: Real> PhaseKinematics<T> {
+    /// [`Self::from_sin_cos`] with its intermediate values (the same bits).
+    #[inline(always)]
+    pub fn seeded(wave: &PitchWave<T>, sin_phase: T, cos_phase: T) -> SeededPhaseKinematics<T> {
+        let shape_argument = wave.shape_argument(sin_phase, cos_phase);
+        let shape_tanh = crate::fastmath::tanh(shape_argument);
+        let tilt_rad = wave.tilt_of_tanh(shape_tanh);
+        Self::with_tilt(
+            sin_phase,
+            cos_phase,
+            shape_argument,
+            shape_tanh,
+            tilt_rad,
+            crate::fastmath::sin_cos(tilt_rad),
+        )
+    }
+
+    /// The kinematics at a phase `(sin psi, cos psi)` near that of `base`,
+    /// derived from it: `tanh(a)` from `tanh(a_0)` by `tanh(a_0 + b) =
+    /// (tanh a_0 + tanh b) / (1 + tanh a_0 tanh b)` with `tanh b` by its
+    /// series when `|b| <= 0.2`, and the tilt's sine and cosine by angle
+    /// addition when within 0.3 rad of the base's (each else directly).
+    /// Within a few roundings of [`Self::seeded`] (tested: 1e-6 `f32`,
+    /// 2e-15 `f64`, in the angles' sines and cosines).
+    #[inline(always)]
+    pub fn near(
+        wave: &PitchWave<T>,
+        base: &SeededPhaseKinematics<T>,
+        sin_phase: T,
+        cos_phase: T,
+    ) -> SeededPhaseKinematics<T> {
+        let shape_argument = wave.shape_argument(sin_phase, cos_phase);
+        let step = shape_argument - base.shape_argument;
+        let shape_tanh = if step.abs() <= T::of(TANH_SERIES_RANGE) {
+            let tanh_step = tanh_small(step);
+            (base.shape_tanh + tanh_step) / (T::one() + base.shape_tanh * tanh_step)
+        } else {
+            crate::fastmath::tanh(shape_argument)
+        };
+        let tilt_rad = wave.tilt_of_tanh(shape_tanh);
+        // sin(tilt) = cos(eta), cos(tilt) = sin(eta).
+        let base_sin_cos = (base.kinematics.cos_pitch, base.kinematics.sin_pitch);
+        let sin_cos_tilt = sin_cos_near(base.tilt_rad, base_sin_cos, tilt_rad);
+        Self::with_tilt(
+            sin_phase,
+            cos_phase,
+            shape_argument,
+            shape_tanh,
+            tilt_rad,
+            sin_cos_tilt,
+        )
+    }
+
+    #[inline(always)]
+    fn with_tilt(
+        sin_phase: T,
+        cos_phase: T,
+        shape_argument: T,
+        shape_tanh: T,
+        tilt_rad: T,
+        (sin_tilt, cos_tilt): (T, T),
+    ) -> SeededPhaseKinematics<T> {
+        SeededPhaseKinematics {
+            kinematics: PhaseKinematics {
+                sin_phase,
+                cos_phase,
+                pitch_rad: T::frac_pi_2() - tilt_rad,
+                sin_pitch: cos_tilt,
+                cos_pitch: sin_tilt,
+            },
+            shape_argument,
+            shape_tanh,
+            tilt_rad,
+        }
+    }
+}
+
 /// The stroke angle's dependence on the controls, for many phases:
 /// `phi = phi_off - Phi cos(psi)`, `dphi/dt = 2 pi f Phi sin(psi)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -282,4 +445,85 @@ pub fn wing_state<T: Real>(
 /// Wing pitch `eta(psi)` (rad) of the Berman-Wang-type waveform.
 pub fn wing_pitch_angle<T: Real>(pitch: &WingPitch<T>, phase_rad: T) -> T {
     PitchWave::new(pitch).pitch_angle(phase_rad)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+
+    /// The largest error of the derived kinematics (two derivations in a
+    /// row, as a time-resolved step takes them) against `libm`, over
+    /// phases and advances of 10 to 400 steps per wingbeat, for waveforms of
+    /// the presets' shapes and beyond.
+    fn worst_near_error<T: Real>() -> f64 {
+        let mut worst = 0.0f64;
+        for shape in [0.5, 2.4, 3.17193, 6.0] {
+            let mut pitch = Params::<T>::drosophila().wing_pitch;
+            pitch.rotation_shape = T::of(shape);
+            pitch.rotation_phase_rad = T::of(0.2);
+            let wave = PitchWave::new(&pitch);
+            let exact = |psi: f64| {
+                let half_range =
+                    core::f64::consts::FRAC_PI_2 - pitch.mid_stroke_angle_of_attack_rad.to_f64();
+                let shape = pitch.rotation_shape.to_f64();
+                let shift = pitch.rotation_phase_rad.to_f64();
+                let tilt =
+                    half_range * libm::tanh(shape * libm::sin(psi + shift)) / libm::tanh(shape);
+                (libm::cos(tilt), libm::sin(tilt))
+            };
+            for steps in [10.0, 40.0, 400.0] {
+                let half = core::f64::consts::PI / steps;
+                for i in 0..2000 {
+                    let psi = 6.3 * f64::from(i) / 2000.0;
+                    let (s0, c0) = crate::fastmath::sin_cos(T::of(psi));
+                    let base = PhaseKinematics::seeded(&wave, s0, c0);
+                    let (s1, c1) = crate::fastmath::sin_cos(T::of(psi + half));
+                    let middle = PhaseKinematics::near(&wave, &base, s1, c1);
+                    let (s2, c2) = crate::fastmath::sin_cos(T::of(psi + 2.0 * half));
+                    let end = PhaseKinematics::near(&wave, &middle, s2, c2);
+                    for (k, at) in [(&middle, psi + half), (&end, psi + 2.0 * half)] {
+                        // The phase's own rounding in T moves the exact value.
+                        let at = T::of(at).to_f64();
+                        let (sin_eta, cos_eta) = exact(at);
+                        worst = worst
+                            .max((k.kinematics.sin_pitch.to_f64() - sin_eta).abs())
+                            .max((k.kinematics.cos_pitch.to_f64() - cos_eta).abs());
+                    }
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn derived_phase_kinematics_are_within_the_stated_bound() {
+        let worst32 = worst_near_error::<f32>();
+        let worst64 = worst_near_error::<f64>();
+        assert!(worst32 < 1e-6, "f32 {worst32:e}");
+        assert!(worst64 < 2e-15, "f64 {worst64:e}");
+    }
+
+    #[test]
+    fn seeded_kinematics_are_those_of_from_sin_cos() {
+        let wave = PitchWave::new(&Params::<f64>::drosophila().wing_pitch);
+        for i in 0..100 {
+            let (s, c) = crate::fastmath::sin_cos(0.063 * f64::from(i));
+            assert_eq!(
+                PhaseKinematics::seeded(&wave, s, c).kinematics,
+                PhaseKinematics::from_sin_cos(&wave, s, c)
+            );
+        }
+    }
+
+    #[test]
+    fn the_tanh_series_matches_libm() {
+        for i in -200..=200 {
+            let x = 0.2 * f64::from(i) / 200.0;
+            assert!((tanh_small(x) - libm::tanh(x)).abs() < 4e-17, "{x}");
+            let x32 = x as f32;
+            let exact = libm::tanh(f64::from(x32));
+            assert!((f64::from(tanh_small(x32)) - exact).abs() < 6e-8, "{x}");
+        }
+    }
 }

@@ -509,6 +509,7 @@ impl<T: Real> Model<T> {
     /// wingbeat of `steps_per_beat` RK4 steps, subtract the wingbeat mean from
     /// the start, repeat (each pass shrinks the mean by about `|A| T`, i.e.
     /// tenfold; `iterations` of 6 reach about 1e-6 of the swing).
+    #[inline(never)]
     pub fn periodic_hover_state(
         &self,
         inputs: &Inputs<T>,

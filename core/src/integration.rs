@@ -152,7 +152,7 @@ pub(crate) fn step<T: Real>(
         state,
         inputs,
         dt,
-        &mut TimeResolvedMemo::default(),
+        &mut KinematicsMemo::default(),
     )
 }
 
@@ -165,14 +165,19 @@ pub(crate) fn step_with_memo<T: Real>(
     state: &mut State<T>,
     inputs: &Inputs<T>,
     dt: T,
-    memo: &mut TimeResolvedMemo<T>,
+    memo: &mut KinematicsMemo<T>,
 ) -> Result<(), StepError> {
     check(state, inputs, dt)?;
     // Controls are constant over the step and the phase advances at the
     // constant rate 2 pi f, so the wing kinematics of each stage are known
     // in advance: three phases for the time-resolved model, and the phase
     // nodes (once for all four stages) for the averaged one.
-    let geometry = model.geometry(&inputs.controls);
+    let stroke_plane_angle_rad = inputs.controls.stroke_plane_angle_rad;
+    if !same_value(memo.stroke_plane_angle_rad, stroke_plane_angle_rad) {
+        memo.stroke_plane_angle_rad = stroke_plane_angle_rad;
+        memo.plane = crate::kinematics::StrokePlane::new(stroke_plane_angle_rad);
+    }
+    let geometry = model.geometry_in(memo.plane);
     let mut next = match fidelity {
         Fidelity::TimeResolved => time_resolved_rk4(model, state, inputs, &geometry, dt, memo),
         Fidelity::Averaged => averaged_rk4(model, state, inputs, &geometry, dt),
@@ -185,28 +190,37 @@ pub(crate) fn step_with_memo<T: Real>(
     Ok(())
 }
 
-/// What a time-resolved step leaves for the next: the sine and cosine of
-/// half the phase advance, the same while the frequency and the step are. A
-/// pure memo (a step gives the same bits with it as without), so it
-/// compares equal to any other.
+/// What a step leaves for the next: the stroke plane's sine and cosine,
+/// the same while its angle is, and (time-resolved) those of half the phase
+/// advance, the same while the frequency and the step are. A pure memo (a
+/// step gives the same bits with it as without), so it compares equal to
+/// any other.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct TimeResolvedMemo<T> {
+pub(crate) struct KinematicsMemo<T> {
+    /// Stroke-plane angle (rad) of `plane`; NaN when empty.
+    stroke_plane_angle_rad: T,
+    plane: crate::kinematics::StrokePlane<T>,
     /// Half the phase advance of a step (rad); NaN when empty.
     half_advance_rad: T,
     sin_cos_half_advance: (T, T),
 }
 
-impl<T: Real> Default for TimeResolvedMemo<T> {
+impl<T: Real> Default for KinematicsMemo<T> {
     fn default() -> Self {
         let empty = T::of(f64::NAN);
-        TimeResolvedMemo {
+        KinematicsMemo {
+            stroke_plane_angle_rad: empty,
+            plane: crate::kinematics::StrokePlane {
+                sin: empty,
+                cos: empty,
+            },
             half_advance_rad: empty,
             sin_cos_half_advance: (empty, empty),
         }
     }
 }
 
-impl<T> PartialEq for TimeResolvedMemo<T> {
+impl<T> PartialEq for KinematicsMemo<T> {
     /// Always equal: a memo changes no result, so it is no part of the
     /// value of what holds it.
     fn eq(&self, _: &Self) -> bool {
@@ -254,7 +268,7 @@ fn time_resolved_rk4<T: Real>(
     inputs: &Inputs<T>,
     geometry: &crate::aerodynamics::WingGeometry<T>,
     dt: T,
-    memo: &mut TimeResolvedMemo<T>,
+    memo: &mut KinematicsMemo<T>,
 ) -> State<T> {
     let controls = &inputs.controls;
     let wave = model.pitch_wave();
@@ -264,10 +278,8 @@ fn time_resolved_rk4<T: Real>(
         memo.sin_cos_half_advance
     } else {
         let sin_cos = sin_cos_outlined(half_advance_rad);
-        *memo = TimeResolvedMemo {
-            half_advance_rad,
-            sin_cos_half_advance: sin_cos,
-        };
+        memo.half_advance_rad = half_advance_rad;
+        memo.sin_cos_half_advance = sin_cos;
         sin_cos
     };
     let advanced = |(sin_phase, cos_phase): (T, T)| {
@@ -299,7 +311,7 @@ fn time_resolved_rk4<T: Real>(
     // The attitude's sine and cosine, once for the wind and the body: the
     // later stages' attitudes differ from the start's by a small increment.
     let theta_start = state.theta_rad;
-    let sin_cos_theta_start = crate::fastmath::sin_cos(theta_start);
+    let sin_cos_theta_start = sin_cos_outlined(theta_start);
     rk4(state, dt, |stage, s| {
         let [start, middle, end] = &wings;
         let (wing, sin_cos_theta) = match stage {
@@ -396,7 +408,7 @@ mod tests {
             ..State::default()
         };
         let mut without = with_memo;
-        let mut memo = TimeResolvedMemo::default();
+        let mut memo = KinematicsMemo::default();
         for k in 0..300 {
             // A control change part-way and a shorter step now and then.
             if k == 150 {

@@ -169,9 +169,15 @@ impl<T: Real> Model<T> {
     }
 
     pub(crate) fn geometry(&self, controls: &Controls<T>) -> WingGeometry<T> {
+        self.geometry_in(StrokePlane::new(controls.stroke_plane_angle_rad))
+    }
+
+    /// The wing geometry in the stroke plane `plane`.
+    #[inline(always)]
+    pub(crate) fn geometry_in(&self, plane: StrokePlane<T>) -> WingGeometry<T> {
         WingGeometry {
             hinge_m: self.hinge_m,
-            plane: StrokePlane::new(controls.stroke_plane_angle_rad),
+            plane,
             air_density_kg_m3: self.params.environment.air_density_kg_m3,
         }
     }

@@ -104,8 +104,8 @@ pub struct Simulation<T> {
 /// are no part of its value: any two compare equal).
 #[derive(Clone, Copy, Debug)]
 struct StepMemo<T> {
-    /// The time-resolved step's wing kinematics at its end.
-    time_resolved: crate::integration::TimeResolvedMemo<T>,
+    /// The step's stroke plane and phase advance.
+    kinematics: crate::integration::KinematicsMemo<T>,
     /// `(dt, f)` (s, Hz) of the last step found within the work bounds
     /// (their comparisons are in `f64`, a software routine on a
     /// single-precision FPU).
@@ -115,7 +115,7 @@ struct StepMemo<T> {
 impl<T: Real> Default for StepMemo<T> {
     fn default() -> Self {
         StepMemo {
-            time_resolved: Default::default(),
+            kinematics: Default::default(),
             within_bounds: None,
         }
     }
@@ -309,7 +309,7 @@ impl<T: Real> Simulation<T> {
             &mut after,
             &inputs,
             dt,
-            &mut self.memo.time_resolved,
+            &mut self.memo.kinematics,
         )?;
         self.haltere.observe(self.fidelity, &before, &after, dt);
         self.state = after;

@@ -200,11 +200,22 @@ impl<T: Real> Model<T> {
     }
 
     pub(crate) fn geometry(&self, controls: &Controls<T>) -> WingGeometry<T> {
+        self.geometry_in(StrokePlane::new(controls.stroke_plane_angle_rad))
+    }
+
+    /// The wing geometry in the stroke plane `plane`.
+    #[inline(always)]
+    pub(crate) fn geometry_in(&self, plane: StrokePlane<T>) -> WingGeometry<T> {
         WingGeometry {
             hinge_m: self.hinge_m,
-            plane: StrokePlane::new(controls.stroke_plane_angle_rad),
+            plane,
             air_density_kg_m3: self.params.environment.air_density_kg_m3,
         }
+    }
+
+    /// The wing-pitch waveform.
+    pub(crate) fn pitch_wave(&self) -> &PitchWave<T> {
+        &self.pitch_wave
     }
 
     /// Wing stroke and pitch angles at phase `psi` (rad) for `controls`.
@@ -314,7 +325,9 @@ impl<T: Real> Model<T> {
     }
 
     /// The air-relative motion the wings see: the body's through the gust,
-    /// and with the induced inflow when the option is on.
+    /// and with the induced inflow when the option is on (out of line: the
+    /// common case without it stays a few instructions).
+    #[inline(always)]
     fn wing_motion(
         &self,
         state: &State<T>,
@@ -326,8 +339,20 @@ impl<T: Real> Model<T> {
         if self.params.options.inflow == InducedInflow::None {
             return motion;
         }
+        self.with_induced_inflow(state, inputs, geometry, &motion)
+    }
+
+    /// `motion` with the induced inflow at `state` added.
+    #[inline(never)]
+    fn with_induced_inflow(
+        &self,
+        state: &State<T>,
+        inputs: &Inputs<T>,
+        geometry: &WingGeometry<T>,
+        motion: &AirRelativeMotion<T>,
+    ) -> AirRelativeMotion<T> {
         let (inflow, _) = self.solve_inflow(state, inputs, geometry);
-        self.disk(&inputs.controls).apply(&motion, &inflow)
+        self.disk(&inputs.controls).apply(motion, &inflow)
     }
 
     /// Fills `frames` with the frames of every tabled phase node for
@@ -523,7 +548,8 @@ impl<T: Real> Model<T> {
     /// [`Self::step`] with the averaged model's node frames kept in `cache`
     /// between steps (recomputed when the stroke amplitude or offset
     /// change): the same result, to the bit. One cache serves one model.
-    #[inline]
+    /// (The simulation passes its memos to the step directly.)
+    #[cfg(test)]
     pub(crate) fn step_cached(
         &self,
         fidelity: Fidelity,
@@ -532,7 +558,15 @@ impl<T: Real> Model<T> {
         dt: T,
         cache: &mut NodeFrameCache<T>,
     ) -> Result<(), StepError> {
-        crate::integration::step_with(self, fidelity, state, inputs, dt, Some(cache))
+        crate::integration::step_with_memo(
+            self,
+            fidelity,
+            state,
+            inputs,
+            dt,
+            &mut crate::integration::KinematicsMemo::default(),
+            Some(cache),
+        )
     }
 
     /// Advances `state` by one RK4 step of `dt` (s) under `fidelity`, with

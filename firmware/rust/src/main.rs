@@ -360,6 +360,15 @@ fn bench(out: &mut Out) -> Option<()> {
     out.text("# step_stack_bytes time_resolved ")
         .size(step_stack)
         .text("\n");
+    // The time-resolved step as the simulation takes it (with its memos).
+    let t0 = SYST::get_current();
+    for _ in 0..200 {
+        flapping.step(&Default::default(), dt).ok()?;
+    }
+    let ticks = ticks_since(t0);
+    out.text("# ticks_per_step simulation_time_resolved_haltere be3 ")
+        .number(ticks / 200)
+        .text("\n");
     Some(())
 }
 

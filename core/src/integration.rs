@@ -475,6 +475,7 @@ mod tests {
                 &inputs,
                 h,
                 &mut memo,
+                None,
             )
             .unwrap();
             model

@@ -168,15 +168,18 @@ fn simulation_without_haltere(out: &mut Out, model: &Model<f32>) -> Option<()> {
         1e-3,
     )
     .ok()?;
-    sim.step(&Default::default(), 1e-3).ok()?;
+    let none = Default::default();
+    sim.step(&none, 1e-3).ok()?;
+    // An opaque count: the loop is not unrolled into 20 calls (flash).
+    let steps = core::hint::black_box(20u32);
     let t0 = SYST::get_current();
-    for _ in 0..20 {
-        sim.step(&Default::default(), 1e-3).ok()?;
+    for _ in 0..steps {
+        sim.step(&none, 1e-3).ok()?;
     }
     writeln!(
         out,
         "# ticks_per_step simulation_averaged_no_haltere be3 {}",
-        ticks_since(t0) / 20
+        ticks_since(t0) / steps
     )
     .ok()
 }

@@ -120,8 +120,71 @@ fn floor_of<T: Real>(x: T) -> T {
 }
 
 /// Checks that a step may be taken from `state` with `inputs` and `dt`
-/// (behind [`Model::check_step`]).
+/// (behind [`Model::check_step`]). This runs every step, so the common
+/// case of admissible arguments is decided by one sum and a few
+/// comparisons; only a refusal looks for the first offending value.
+#[inline(always)]
 pub(crate) fn check<T: Real>(state: &State<T>, inputs: &Inputs<T>, dt: T) -> Result<(), StepError> {
+    if admissible(state, inputs, dt) {
+        Ok(())
+    } else {
+        first_refusal(state, inputs, dt)
+    }
+}
+
+/// Whether `check` accepts: every value finite, `dt > 0`, the controls
+/// in range (see [`crate::kinematics::Controls::validate`]).
+#[inline(always)]
+fn admissible<T: Real>(state: &State<T>, inputs: &Inputs<T>, dt: T) -> bool {
+    let c = &inputs.controls;
+    let (g, e) = (&inputs.gust, &inputs.external);
+    let finite = all_finite(&[
+        dt,
+        state.u_m_s,
+        state.w_m_s,
+        state.q_rad_s,
+        state.theta_rad,
+        state.x_m,
+        state.z_m,
+        state.phase_rad,
+        c.frequency_hz,
+        c.stroke_amplitude_rad,
+        c.stroke_plane_angle_rad,
+        c.stroke_offset_rad,
+        g.horizontal_m_s,
+        g.vertical_m_s,
+        e.force_x_n,
+        e.force_z_n,
+        e.moment_n_m,
+    ]);
+    let half_pi = T::frac_pi_2();
+    // Non-short-circuit `&`: a few comparisons, no branch each.
+    finite
+        & (dt > T::zero())
+        & (c.frequency_hz > T::zero())
+        & (c.stroke_amplitude_rad >= T::zero())
+        & (c.stroke_amplitude_rad <= half_pi)
+        & (c.stroke_plane_angle_rad.abs() <= half_pi)
+        & (c.stroke_offset_rad.abs() <= half_pi)
+}
+
+/// Whether every value is finite: `v * 0` is a zero for finite `v` and NaN
+/// for an infinite or NaN one, and NaN survives the sum (so one comparison
+/// decides for all).
+#[inline(always)]
+pub(crate) fn all_finite<T: Real>(values: &[T]) -> bool {
+    let mut probe = T::zero();
+    for &value in values {
+        probe = probe + value * T::zero();
+    }
+    probe == T::zero()
+}
+
+/// The error `check` reports for arguments it does not accept, each
+/// condition in its documented order (out of line: only refusals get here).
+#[cold]
+#[inline(never)]
+fn first_refusal<T: Real>(state: &State<T>, inputs: &Inputs<T>, dt: T) -> Result<(), StepError> {
     if !(dt.is_finite() && dt > T::zero()) {
         return Err(StepError::InvalidTimeStep);
     }
@@ -189,7 +252,7 @@ pub(crate) fn step_with_memo<T: Real>(
         }
     };
     next.phase_rad = wrap_phase(next.phase_rad);
-    if !next.is_finite() {
+    if !all_finite(&next.to_array()) {
         return Err(StepError::Diverged);
     }
     *state = next;

@@ -11,8 +11,8 @@
 
 use crate::body::{Inputs, State, StateRate};
 use crate::kinematics::{
-    sin_cos_near, sin_cos_outlined, PhaseKinematics, PitchWave, SeededPhaseKinematics,
-    StrokeKinematics,
+    sin_cos_mostly_small, sin_cos_near, sin_cos_outlined, PhaseKinematics, PitchWave,
+    SeededPhaseKinematics, StrokeKinematics,
 };
 use crate::model::{Fidelity, Model};
 use crate::params::{ParamError, ParamField};
@@ -175,7 +175,7 @@ fn admissible<T: Real>(state: &State<T>, inputs: &Inputs<T>, dt: T) -> bool {
 pub(crate) fn all_finite<T: Real>(values: &[T]) -> bool {
     let mut probe = T::zero();
     for &value in values {
-        probe = probe + value * T::zero();
+        probe += value * T::zero();
     }
     probe == T::zero()
 }
@@ -346,7 +346,7 @@ fn time_resolved_rk4<T: Real>(
     let (sin_half, cos_half) = if same_value(memo.half_advance_rad, half_advance_rad) {
         memo.sin_cos_half_advance
     } else {
-        let sin_cos = sin_cos_outlined(half_advance_rad);
+        let sin_cos = sin_cos_mostly_small(half_advance_rad);
         memo.half_advance_rad = half_advance_rad;
         memo.sin_cos_half_advance = sin_cos;
         sin_cos
@@ -380,7 +380,7 @@ fn time_resolved_rk4<T: Real>(
     // The attitude's sine and cosine, once for the wind and the body: the
     // later stages' attitudes differ from the start's by a small increment.
     let theta_start = state.theta_rad;
-    let sin_cos_theta_start = sin_cos_outlined(theta_start);
+    let sin_cos_theta_start = sin_cos_mostly_small(theta_start);
     rk4(state, dt, |stage, s| {
         let [start, middle, end] = &wings;
         let (wing, sin_cos_theta) = match stage {
@@ -538,6 +538,7 @@ mod tests {
                 &inputs,
                 h,
                 &mut memo,
+                None,
             )
             .unwrap();
             model
@@ -545,6 +546,72 @@ mod tests {
                 .unwrap();
             assert_eq!(with_memo.to_array(), without.to_array(), "step {k}");
         }
+    }
+
+    /// The arguments of a check as one list `(dt, state, controls, gust,
+    /// external loads)`.
+    fn arguments_from(v: &[f64; 17]) -> (State<f64>, Inputs<f64>, f64) {
+        let state = State {
+            u_m_s: v[1],
+            w_m_s: v[2],
+            q_rad_s: v[3],
+            theta_rad: v[4],
+            x_m: v[5],
+            z_m: v[6],
+            phase_rad: v[7],
+        };
+        let mut inputs = Inputs::with_controls(crate::kinematics::Controls::from_array([
+            v[8], v[9], v[10], v[11],
+        ]));
+        inputs.gust.horizontal_m_s = v[12];
+        inputs.gust.vertical_m_s = v[13];
+        inputs.external.force_x_n = v[14];
+        inputs.external.force_z_n = v[15];
+        inputs.external.moment_n_m = v[16];
+        (state, inputs, v[0])
+    }
+
+    #[test]
+    fn the_fast_check_accepts_exactly_what_the_full_one_does() {
+        let (_, hover) = hover::<f64>();
+        let c = hover.controls.to_array();
+        let good = [
+            1e-4, 0.1, -0.2, 1.0, 0.3, 2.0, -1.0, 6.0, c[0], c[1], c[2], c[3], 0.5, -0.5, 1e-6,
+            -1e-6, 1e-9,
+        ];
+        let (state, inputs, dt) = arguments_from(&good);
+        assert!(admissible(&state, &inputs, dt));
+        assert_eq!(check(&state, &inputs, dt), Ok(()));
+        let half_pi = core::f64::consts::FRAC_PI_2;
+        let odd = [
+            f64::NAN,
+            f64::INFINITY,
+            -f64::INFINITY,
+            0.0,
+            -0.0,
+            -1e-12,
+            half_pi,
+            -half_pi,
+            half_pi + 1e-12,
+            -half_pi - 1e-12,
+            1e300,
+        ];
+        for field in 0..good.len() {
+            for value in odd {
+                let mut v = good;
+                v[field] = value;
+                let (state, inputs, dt) = arguments_from(&v);
+                let full = first_refusal(&state, &inputs, dt);
+                assert_eq!(
+                    admissible(&state, &inputs, dt),
+                    full.is_ok(),
+                    "{field} {value}"
+                );
+                assert_eq!(check(&state, &inputs, dt), full, "{field} {value}");
+            }
+        }
+        assert!(!all_finite(&[0.0, f64::NAN]) && !all_finite(&[f64::INFINITY, 1.0]));
+        assert!(all_finite(&[-0.0, f64::MAX, -f64::MAX, f64::MIN_POSITIVE]));
     }
 
     #[test]

@@ -127,7 +127,7 @@ impl<T: Real> StrokePlane<T> {
     pub fn new(stroke_plane_angle_rad: T) -> Self {
         // The hot-path kernel: libm's single-precision sine is a
         // double-precision routine on a Cortex-M4F (and large in flash).
-        let (sin, cos) = crate::fastmath::sin_cos(stroke_plane_angle_rad);
+        let (sin, cos) = sin_cos_mostly_small(stroke_plane_angle_rad);
         StrokePlane { sin, cos }
     }
 }
@@ -297,6 +297,24 @@ pub(crate) fn sin_cos_outlined<T: Real>(x: T) -> (T, T) {
     crate::fastmath::sin_cos(x)
 }
 
+/// [`crate::fastmath::sin_cos`] to the bit, without its call and quadrant
+/// reduction for `|x| <= 0.75` rad: there the nearest quarter turn is 0 and
+/// the reduced argument is `x` itself, which its kernel takes inline
+/// (attitudes, stroke-plane angles and half phase advances are mostly
+/// that small). Otherwise [`sin_cos_outlined`].
+#[inline(always)]
+pub(crate) fn sin_cos_mostly_small<T: Real>(x: T) -> (T, T) {
+    if x.abs() <= T::of(SMALL_ANGLE_RAD) {
+        crate::fastmath::sin_cos_small(x)
+    } else {
+        sin_cos_outlined(x)
+    }
+}
+
+/// Largest `|x|` (rad) [`sin_cos_mostly_small`] takes inline: `x 2/pi`
+/// stays below 1/2 (0.4775), so its nearest integer is 0.
+const SMALL_ANGLE_RAD: f64 = 0.75;
+
 /// `(sin x, cos x)` from those of a nearby `base` (rad) by angle addition,
 /// the difference by the short series when it is within 0.3 rad (else
 /// directly): within a few roundings of [`crate::fastmath::sin_cos`]
@@ -451,6 +469,28 @@ pub fn wing_pitch_angle<T: Real>(pitch: &WingPitch<T>, phase_rad: T) -> T {
 mod tests {
     use super::*;
     use crate::params::Params;
+
+    fn mostly_small_is_sin_cos<T: Real>() {
+        let same = |x: T| {
+            let (a, b) = (sin_cos_mostly_small(x), crate::fastmath::sin_cos(x));
+            a.0.to_f64().to_bits() == b.0.to_f64().to_bits()
+                && a.1.to_f64().to_bits() == b.1.to_f64().to_bits()
+        };
+        // Both sides of the inline range, its ends, and signed zeros.
+        for i in -20_000..=20_000 {
+            let x = T::of(f64::from(i) * 1e-4);
+            assert!(same(x), "{:e}", x.to_f64());
+        }
+        for x in [0.75, -0.75, 0.749_999_9, 0.750_000_1, 0.0, -0.0, 1e-30, 3.0] {
+            assert!(same(T::of(x)), "{x:e}");
+        }
+    }
+
+    #[test]
+    fn sin_cos_mostly_small_is_sin_cos_to_the_bit() {
+        mostly_small_is_sin_cos::<f32>();
+        mostly_small_is_sin_cos::<f64>();
+    }
 
     /// The largest error of the derived kinematics (two derivations in a
     /// row, as a time-resolved step takes them) against `libm`, over

@@ -365,7 +365,7 @@ fn time_resolved_rk4<T: Real>(
     let end = nearby_kinematics(wave, &middle, end_phase.0, end_phase.1);
     let start_stroke_rad = stroke.angle_rad(start_phase.1);
     let middle_stroke_rad = stroke.angle_rad(middle_phase.1);
-    let start_stroke = sin_cos_outlined(start_stroke_rad);
+    let start_stroke = sin_cos_mostly_small(start_stroke_rad);
     let middle_stroke = sin_cos_near(start_stroke_rad, start_stroke, middle_stroke_rad);
     let end_stroke = sin_cos_near(
         middle_stroke_rad,

@@ -346,7 +346,7 @@ impl<T: Real> PhaseKinematics<T> {
             shape_argument,
             shape_tanh,
             tilt_rad,
-            crate::fastmath::sin_cos(tilt_rad),
+            sin_cos_mostly_small(tilt_rad),
         )
     }
 

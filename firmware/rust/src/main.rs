@@ -317,6 +317,20 @@ fn bench(out: &mut Out) -> Option<()> {
         per_call(out, "loop_overhead_x100", &mut |x| {
             black_box(x);
         })?;
+        // One time-resolved Model::step with ModelOptions::FIRMWARE (3
+        // stations), to the instruction (the per-step lines are to 40).
+        let mut firmware_params = Params::<f32>::drosophila();
+        firmware_params.options = dipteran_core::ModelOptions::FIRMWARE;
+        let firmware_model = dipteran_firmware_setup::model(firmware_params).ok()?;
+        let firmware_trim = firmware_model.trim().ok()?;
+        let firmware_inputs = Inputs::with_controls(firmware_trim.controls);
+        let dt = 1.0 / (40.0 * firmware_trim.controls.frequency_hz);
+        let mut stepped = state;
+        per_call(out, "model_step_time_resolved_be3_x100", &mut |_| {
+            let result =
+                firmware_model.step(Fidelity::TimeResolved, &mut stepped, &firmware_inputs, dt);
+            black_box(result).ok();
+        })?;
     }
     // The haltere loop adds a negligible command per step; the simulation
     // wrapper (what the C ABI calls) adds the bookkeeping.

@@ -11,8 +11,8 @@
 
 use crate::body::{Inputs, State, StateRate};
 use crate::kinematics::{
-    sin_cos_near, sin_cos_outlined, PhaseKinematics, PitchWave, SeededPhaseKinematics,
-    StrokeKinematics,
+    sin_cos_mostly_small, sin_cos_near, sin_cos_outlined, PhaseKinematics, PitchWave,
+    SeededPhaseKinematics, StrokeKinematics,
 };
 use crate::model::{Fidelity, Model};
 use crate::params::{ParamError, ParamField};
@@ -120,8 +120,71 @@ fn floor_of<T: Real>(x: T) -> T {
 }
 
 /// Checks that a step may be taken from `state` with `inputs` and `dt`
-/// (behind [`Model::check_step`]).
+/// (behind [`Model::check_step`]). This runs every step, so the common
+/// case of admissible arguments is decided by one sum and a few
+/// comparisons; only a refusal looks for the first offending value.
+#[inline(always)]
 pub(crate) fn check<T: Real>(state: &State<T>, inputs: &Inputs<T>, dt: T) -> Result<(), StepError> {
+    if admissible(state, inputs, dt) {
+        Ok(())
+    } else {
+        first_refusal(state, inputs, dt)
+    }
+}
+
+/// Whether `check` accepts: every value finite, `dt > 0`, the controls
+/// in range (see [`crate::kinematics::Controls::validate`]).
+#[inline(always)]
+fn admissible<T: Real>(state: &State<T>, inputs: &Inputs<T>, dt: T) -> bool {
+    let c = &inputs.controls;
+    let (g, e) = (&inputs.gust, &inputs.external);
+    let finite = all_finite(&[
+        dt,
+        state.u_m_s,
+        state.w_m_s,
+        state.q_rad_s,
+        state.theta_rad,
+        state.x_m,
+        state.z_m,
+        state.phase_rad,
+        c.frequency_hz,
+        c.stroke_amplitude_rad,
+        c.stroke_plane_angle_rad,
+        c.stroke_offset_rad,
+        g.horizontal_m_s,
+        g.vertical_m_s,
+        e.force_x_n,
+        e.force_z_n,
+        e.moment_n_m,
+    ]);
+    let half_pi = T::frac_pi_2();
+    // Non-short-circuit `&`: a few comparisons, no branch each.
+    finite
+        & (dt > T::zero())
+        & (c.frequency_hz > T::zero())
+        & (c.stroke_amplitude_rad >= T::zero())
+        & (c.stroke_amplitude_rad <= half_pi)
+        & (c.stroke_plane_angle_rad.abs() <= half_pi)
+        & (c.stroke_offset_rad.abs() <= half_pi)
+}
+
+/// Whether every value is finite: `v * 0` is a zero for finite `v` and NaN
+/// for an infinite or NaN one, and NaN survives the sum (so one comparison
+/// decides for all).
+#[inline(always)]
+pub(crate) fn all_finite<T: Real>(values: &[T]) -> bool {
+    let mut probe = T::zero();
+    for &value in values {
+        probe += value * T::zero();
+    }
+    probe == T::zero()
+}
+
+/// The error `check` reports for arguments it does not accept, each
+/// condition in its documented order (out of line: only refusals get here).
+#[cold]
+#[inline(never)]
+fn first_refusal<T: Real>(state: &State<T>, inputs: &Inputs<T>, dt: T) -> Result<(), StepError> {
     if !(dt.is_finite() && dt > T::zero()) {
         return Err(StepError::InvalidTimeStep);
     }
@@ -189,7 +252,7 @@ pub(crate) fn step_with_memo<T: Real>(
         }
     };
     next.phase_rad = wrap_phase(next.phase_rad);
-    if !next.is_finite() {
+    if !all_finite(&next.to_array()) {
         return Err(StepError::Diverged);
     }
     *state = next;
@@ -283,7 +346,7 @@ fn time_resolved_rk4<T: Real>(
     let (sin_half, cos_half) = if same_value(memo.half_advance_rad, half_advance_rad) {
         memo.sin_cos_half_advance
     } else {
-        let sin_cos = sin_cos_outlined(half_advance_rad);
+        let sin_cos = sin_cos_mostly_small(half_advance_rad);
         memo.half_advance_rad = half_advance_rad;
         memo.sin_cos_half_advance = sin_cos;
         sin_cos
@@ -302,7 +365,7 @@ fn time_resolved_rk4<T: Real>(
     let end = nearby_kinematics(wave, &middle, end_phase.0, end_phase.1);
     let start_stroke_rad = stroke.angle_rad(start_phase.1);
     let middle_stroke_rad = stroke.angle_rad(middle_phase.1);
-    let start_stroke = sin_cos_outlined(start_stroke_rad);
+    let start_stroke = sin_cos_mostly_small(start_stroke_rad);
     let middle_stroke = sin_cos_near(start_stroke_rad, start_stroke, middle_stroke_rad);
     let end_stroke = sin_cos_near(
         middle_stroke_rad,
@@ -317,7 +380,7 @@ fn time_resolved_rk4<T: Real>(
     // The attitude's sine and cosine, once for the wind and the body: the
     // later stages' attitudes differ from the start's by a small increment.
     let theta_start = state.theta_rad;
-    let sin_cos_theta_start = sin_cos_outlined(theta_start);
+    let sin_cos_theta_start = sin_cos_mostly_small(theta_start);
     rk4(state, dt, |stage, s| {
         let [start, middle, end] = &wings;
         let (wing, sin_cos_theta) = match stage {
@@ -483,6 +546,72 @@ mod tests {
                 .unwrap();
             assert_eq!(with_memo.to_array(), without.to_array(), "step {k}");
         }
+    }
+
+    /// The arguments of a check as one list `(dt, state, controls, gust,
+    /// external loads)`.
+    fn arguments_from(v: &[f64; 17]) -> (State<f64>, Inputs<f64>, f64) {
+        let state = State {
+            u_m_s: v[1],
+            w_m_s: v[2],
+            q_rad_s: v[3],
+            theta_rad: v[4],
+            x_m: v[5],
+            z_m: v[6],
+            phase_rad: v[7],
+        };
+        let mut inputs = Inputs::with_controls(crate::kinematics::Controls::from_array([
+            v[8], v[9], v[10], v[11],
+        ]));
+        inputs.gust.horizontal_m_s = v[12];
+        inputs.gust.vertical_m_s = v[13];
+        inputs.external.force_x_n = v[14];
+        inputs.external.force_z_n = v[15];
+        inputs.external.moment_n_m = v[16];
+        (state, inputs, v[0])
+    }
+
+    #[test]
+    fn the_fast_check_accepts_exactly_what_the_full_one_does() {
+        let (_, hover) = hover::<f64>();
+        let c = hover.controls.to_array();
+        let good = [
+            1e-4, 0.1, -0.2, 1.0, 0.3, 2.0, -1.0, 6.0, c[0], c[1], c[2], c[3], 0.5, -0.5, 1e-6,
+            -1e-6, 1e-9,
+        ];
+        let (state, inputs, dt) = arguments_from(&good);
+        assert!(admissible(&state, &inputs, dt));
+        assert_eq!(check(&state, &inputs, dt), Ok(()));
+        let half_pi = core::f64::consts::FRAC_PI_2;
+        let odd = [
+            f64::NAN,
+            f64::INFINITY,
+            -f64::INFINITY,
+            0.0,
+            -0.0,
+            -1e-12,
+            half_pi,
+            -half_pi,
+            half_pi + 1e-12,
+            -half_pi - 1e-12,
+            1e300,
+        ];
+        for field in 0..good.len() {
+            for value in odd {
+                let mut v = good;
+                v[field] = value;
+                let (state, inputs, dt) = arguments_from(&v);
+                let full = first_refusal(&state, &inputs, dt);
+                assert_eq!(
+                    admissible(&state, &inputs, dt),
+                    full.is_ok(),
+                    "{field} {value}"
+                );
+                assert_eq!(check(&state, &inputs, dt), full, "{field} {value}");
+            }
+        }
+        assert!(!all_finite(&[0.0, f64::NAN]) && !all_finite(&[f64::INFINITY, 1.0]));
+        assert!(all_finite(&[-0.0, f64::MAX, -f64::MAX, f64::MIN_POSITIVE]));
     }
 
     #[test]

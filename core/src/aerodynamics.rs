@@ -210,7 +210,6 @@ impl<T: Real> Span<T> {
                     .ok()?;
             }
             SpanModel::BladeElement { stations: n, rule } => {
-                let (p, q) = beta_chord_exponents(r1, r2);
                 // On x in [-1, 1], r_hat = (x + 1)/2: the weight r^(p-1) (1-r)^(q-1)
                 // is the Jacobi weight (1-x)^(q-1) (1+x)^(p-1).
                 let n = usize::from(n);
@@ -224,18 +223,22 @@ impl<T: Real> Span<T> {
                 };
                 // Each rule straight from where it is kept: a copy of a
                 // table into a GaussRule would be half a kilobyte of stack.
+                // The tabulated rule is found by (r1, r2) itself: no f64
+                // division for the exponents.
                 match rule {
                     SpanRule::GaussJacobi if !COMPUTE => {
-                        for (x, weight) in TabulatedRule::find(n, q - 1.0, p - 1.0)?.iter() {
+                        for (x, weight) in TabulatedRule::find_span(n, r1, r2)?.iter() {
                             push(x, weight)?;
                         }
                     }
                     SpanRule::GaussJacobi => {
+                        let (p, q) = beta_chord_exponents(r1, r2);
                         for (x, weight) in GaussRule::jacobi(n, q - 1.0, p - 1.0)?.iter() {
                             push(x, weight)?;
                         }
                     }
                     SpanRule::GaussLegendre if COMPUTE => {
+                        let (p, q) = beta_chord_exponents(r1, r2);
                         for (x, weight) in GaussRule::legendre(n)?.iter() {
                             push(x, weight * beta_chord(0.5 * (x + 1.0), p, q))?;
                         }

@@ -161,6 +161,9 @@ pub struct TabulatedRule {
     pub a: f64,
     /// Exponent `b` of `(1+x)^b`.
     pub b: f64,
+    /// For a span rule, the beta chord's `(r1, r2)` (-) whose
+    /// [`span_exponents`] are `(a, b)`; `None` for the others.
+    pub span_r1_r2: Option<(f64, f64)>,
     /// Nodes in `[-1, 1]`, ascending.
     pub nodes: &'static [f64],
     /// Weights, summing to 1.
@@ -175,6 +178,19 @@ impl TabulatedRule {
             rule.nodes.len() == n
                 && rule.a.to_bits() == a.to_bits()
                 && rule.b.to_bits() == b.to_bits()
+        })
+    }
+
+    /// The `n`-point span rule of [`TABULATED`] for the beta chord of `(r1,
+    /// r2)` (equal to the bit), if there is one: the rule [`Self::find`]
+    /// gives for their [`span_exponents`], found without computing them
+    /// (a firmware then needs no `f64` division).
+    pub fn find_span(n: usize, r1: f64, r2: f64) -> Option<&'static TabulatedRule> {
+        TABULATED.iter().find(|rule| {
+            rule.nodes.len() == n
+                && rule.span_r1_r2.is_some_and(|(rule_r1, rule_r2)| {
+                    rule_r1.to_bits() == r1.to_bits() && rule_r2.to_bits() == r2.to_bits()
+                })
         })
     }
 
@@ -196,8 +212,8 @@ const R1_R2_F32: (f64, f64) = (
     crate::params::DROSOPHILA_R1 as f32 as f64,
     crate::params::DROSOPHILA_R2 as f32 as f64,
 );
-const SPAN_F64: (f64, f64) =
-    span_exponents(crate::params::DROSOPHILA_R1, crate::params::DROSOPHILA_R2);
+const R1_R2_F64: (f64, f64) = (crate::params::DROSOPHILA_R1, crate::params::DROSOPHILA_R2);
+const SPAN_F64: (f64, f64) = span_exponents(R1_R2_F64.0, R1_R2_F64.1);
 const SPAN_F32: (f64, f64) = span_exponents(R1_R2_F32.0, R1_R2_F32.1);
 const LEGENDRE_10: ([f64; 10], [f64; 10]) = const_jacobi(0.0, 0.0);
 const LEGENDRE_16: ([f64; 16], [f64; 16]) = const_jacobi(0.0, 0.0);
@@ -214,36 +230,42 @@ pub static TABULATED: [TabulatedRule; 6] = [
     TabulatedRule {
         a: 0.0,
         b: 0.0,
+        span_r1_r2: None,
         nodes: &LEGENDRE_10.0,
         weights: &LEGENDRE_10.1,
     },
     TabulatedRule {
         a: 0.0,
         b: 0.0,
+        span_r1_r2: None,
         nodes: &LEGENDRE_16.0,
         weights: &LEGENDRE_16.1,
     },
     TabulatedRule {
         a: SPAN_F64.0,
         b: SPAN_F64.1,
+        span_r1_r2: Some(R1_R2_F64),
         nodes: &SPAN_3_F64.0,
         weights: &SPAN_3_F64.1,
     },
     TabulatedRule {
         a: SPAN_F64.0,
         b: SPAN_F64.1,
+        span_r1_r2: Some(R1_R2_F64),
         nodes: &SPAN_8_F64.0,
         weights: &SPAN_8_F64.1,
     },
     TabulatedRule {
         a: SPAN_F32.0,
         b: SPAN_F32.1,
+        span_r1_r2: Some(R1_R2_F32),
         nodes: &SPAN_3_F32.0,
         weights: &SPAN_3_F32.1,
     },
     TabulatedRule {
         a: SPAN_F32.0,
         b: SPAN_F32.1,
+        span_r1_r2: Some(R1_R2_F32),
         nodes: &SPAN_8_F32.0,
         weights: &SPAN_8_F32.1,
     },
@@ -437,6 +459,30 @@ mod tests {
             .sum();
         let expected = p * (p + 1.0) / ((p + q) * (p + q + 1.0));
         assert!((second - expected).abs() < 1e-14);
+    }
+
+    #[test]
+    fn span_rules_found_by_r1_r2_are_those_of_their_exponents() {
+        let mut span_rules = 0;
+        for table in TABULATED.iter() {
+            let n = table.nodes.len();
+            let Some((r1, r2)) = table.span_r1_r2 else {
+                assert_eq!((table.a, table.b), (0.0, 0.0));
+                continue;
+            };
+            span_rules += 1;
+            // The exponents as run-time arithmetic gives them, to the bit.
+            let (a, b) = span_exponents(core::hint::black_box(r1), core::hint::black_box(r2));
+            assert_eq!(
+                (a.to_bits(), b.to_bits()),
+                (table.a.to_bits(), table.b.to_bits())
+            );
+            let by_exponents = TabulatedRule::find(n, a, b).unwrap();
+            assert_eq!(TabulatedRule::find_span(n, r1, r2), Some(by_exponents));
+            assert!(TabulatedRule::find_span(n + 1, r1, r2).is_none());
+            assert!(TabulatedRule::find_span(n, r1, f64::from_bits(r2.to_bits() + 1)).is_none());
+        }
+        assert_eq!(span_rules, 4);
     }
 
     #[test]

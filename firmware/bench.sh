@@ -4,6 +4,12 @@
 #
 #   bash firmware/bench.sh
 #
+# Two images: the firmware (the reference scenario: what a user flashes and
+# what tests/suites/20-ffi.sh runs), whose flash and stack are the figures
+# held against the goals, and the benchmark image (cargo feature `bench`:
+# the scenario, then the measurements), whose instruction counts and step
+# stacks these are; its flash is shown beside, for information.
+#
 # Deterministic: QEMU has no DWT cycle counter, but with
 # `-icount shift=0,align=off,sleep=off` every instruction advances virtual
 # time by 2^0 = 1 ns, and the SysTick of mps2-an386 (core clock, SYSCLK
@@ -20,12 +26,21 @@ THUMB=thumbv7em-none-eabihf
 OUT="$TARGET/firmware-bench"
 mkdir -p "$OUT"
 
-(cd firmware/rust && cargo build -q --release --features mps2-an386 --target-dir "$FW_TARGET")
+run_image() { # features elf output
+  (cd firmware/rust && cargo build -q --release --features "$1" --target-dir "$FW_TARGET")
+  cp "$FW_TARGET/$THUMB/release/dipteran-firmware" "$2"
+  timeout 300 qemu-system-arm -machine mps2-an386 -nographic -monitor none \
+    -semihosting-config enable=on,target=native -icount shift=0,align=off,sleep=off \
+    -kernel "$2" >"$3" 2>&1
+}
 ELF="$OUT/firmware-mps2-an386.elf"
-cp "$FW_TARGET/$THUMB/release/dipteran-firmware" "$ELF"
-timeout 300 qemu-system-arm -machine mps2-an386 -nographic -monitor none \
-  -semihosting-config enable=on,target=native -icount shift=0,align=off,sleep=off \
-  -kernel "$ELF" >"$OUT/run.txt" 2>&1
+BENCH_ELF="$OUT/firmware-bench-mps2-an386.elf"
+run_image mps2-an386 "$ELF" "$OUT/scenario.txt"
+run_image mps2-an386,bench "$BENCH_ELF" "$OUT/run.txt"
+# The benchmark image prints the same scenario first.
+if ! diff -q <(grep -v '^#' "$OUT/scenario.txt") <(grep -v '^#' "$OUT/run.txt") >/dev/null; then
+  echo "WARNING: the benchmark image's scenario lines differ from the firmware's"
+fi
 
 read -r _ _ cal_instr _ cal_ticks _ < <(grep '^# calibration' "$OUT/run.txt")
 per_tick=$(( (cal_instr + cal_ticks / 2) / cal_ticks ))
@@ -67,22 +82,29 @@ while read -r _ _ name ticks100; do
   printf '%-48s %12d\n' "${name%_x100}" $(( (ticks100 * 40 + 50) / 100 ))
 done < <(grep '^# ticks_per_call' "$OUT/run.txt")
 
-read -r text rodata data bss < <(arm-none-eabi-size -A "$ELF" | awk '
-  $1==".text"{t=$2} $1==".rodata"{r=$2} $1==".data"{d=$2} $1==".bss"{b=$2}
-  END{print t+0, r+0, d+0, b+0}')
-vectors=$(arm-none-eabi-size -A "$ELF" | awk '$1==".vector_table"{print $2+0}')
+sizes() { # elf -> vector_table text rodata data bss
+  arm-none-eabi-size -A "$1" | awk '
+    $1==".vector_table"{v=$2} $1==".text"{t=$2} $1==".rodata"{r=$2} $1==".data"{d=$2} $1==".bss"{b=$2}
+    END{print v+0, t+0, r+0, d+0, b+0}'
+}
+read -r vectors text rodata data bss < <(sizes "$ELF")
+read -r bench_vectors bench_text bench_rodata _ bench_bss < <(sizes "$BENCH_ELF")
+bench_flash=$(( bench_vectors + bench_text + bench_rodata ))
 stack=$(awk '/^# stack_high_water_bytes/{print $3}' "$OUT/run.txt")
-scenario_stack=$(awk '/^# stack_high_water_scenario_bytes/{print $3}' "$OUT/run.txt")
+scenario_stack=$(awk '/^# stack_high_water_scenario_bytes/{print $3}' "$OUT/scenario.txt")
 step_averaged=$(awk '/^# step_stack_bytes averaged/{print $4}' "$OUT/run.txt")
 step_flapping=$(awk '/^# step_stack_bytes time_resolved/{print $4}' "$OUT/run.txt")
-flash=$(( text + rodata + ${vectors:-0} ))
+flash=$(( text + rodata + vectors ))
 echo
 printf '%-48s %12s %10s  %s\n' "memory" "bytes" "goal" ""
-printf '%-48s %12d %10d  %s\n' "flash: .vector_table + .text + .rodata" "$flash" 49152 "$(verdict "$flash" 49152)"
+printf '%-48s %12d %10d  %s\n' "flash, firmware (.vector_table+.text+.rodata)" "$flash" 49152 "$(verdict "$flash" 49152)"
+printf '%-48s %12d %10s\n' "flash of the benchmark image (not flashed)" "$bench_flash" "-"
 printf '%-48s %12d %10d  %s\n' "stack of one Simulation::step, averaged" "$step_averaged" 2048 "$(verdict "$step_averaged" 2048)"
 printf '%-48s %12d %10d  %s\n' "stack of one Simulation::step, time-resolved" "$step_flapping" 2048 "$(verdict "$step_flapping" 2048)"
-printf '%-48s %12d %10d  %s\n' "stack high-water, reference scenario" "$scenario_stack" 8192 "$(verdict "$scenario_stack" 8192)"
-printf '%-48s %12d %10s\n' "stack high-water, scenario + benchmark" "$stack" "-"
-echo "(.vector_table ${vectors:-0} + .text $text + .rodata $rodata; RAM .data $data + .bss $bss;"
+printf '%-48s %12d %10d  %s\n' "stack high-water, the firmware (scenario)" "$scenario_stack" 8192 "$(verdict "$scenario_stack" 8192)"
+printf '%-48s %12d %10s\n' "stack high-water, benchmark image (scenario+bench)" "$stack" "-"
+echo "(firmware: .vector_table $vectors + .text $text + .rodata $rodata; RAM .data $data + .bss $bss;"
+echo " benchmark image: .text $bench_text + .rodata $bench_rodata, .bss $bench_bss;"
 echo " the scenario: trim, linearization, modes, averaged and time-resolved runs;"
-echo " a step's stack by painting below its caller's frame, within 64 bytes; raw output in $OUT/run.txt)"
+echo " a step's stack by painting below its caller's frame, within 64 bytes (benchmark image);"
+echo " raw output in $OUT/scenario.txt (firmware) and $OUT/run.txt (benchmark image))"

@@ -5,21 +5,28 @@
 //!    1 kHz with haltere feedback, time-resolved model at 40 steps per
 //!    wingbeat): the test suite compares these lines with the host `f32`
 //!    run to the bit.
-//! 2. Measurements, as `# ` lines: SysTick ticks per RK4 step (with QEMU's
+//! 2. The scenario's stack high-water mark, as a `# ` line (the stack is
+//!    painted at start-up and scanned after the scenario).
+//! 3. With the cargo feature `bench` only (a separate image, built by
+//!    `firmware/bench.sh`; the firmware a user flashes carries none of it):
+//!    measurements, as `# ` lines: SysTick ticks per RK4 step (with QEMU's
 //!    `-icount shift=0` one instruction takes 1 ns of virtual time and the
 //!    25 MHz SysTick of mps2-an386 ticks every 40 instructions; a
-//!    calibration loop of known length checks it), and the stack high-water
-//!    mark (the stack is painted at start-up and scanned at the end).
+//!    calibration loop of known length checks it), a step's own stack, and
+//!    the stack high-water mark of scenario and benchmark together.
 //!
 //! Exits through semihosting with status 0, or 1 if anything failed.
 #![no_std]
 #![no_main]
 
 use core::fmt::Write;
+#[cfg(feature = "bench")]
 use cortex_m::peripheral::{syst::SystClkSource, SYST};
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
-use dipteran_core::{Fidelity, HaltereConfig, Inputs, Model, Params, PhaseRule, SpanModel, State};
+use dipteran_core::{HaltereConfig, Model};
+#[cfg(feature = "bench")]
+use dipteran_core::{Fidelity, Inputs, Params, PhaseRule, SpanModel, State};
 
 // The firmware runs the scenario's parts itself (`run_scenario`), its
 // set-up from the crate compiled for size.
@@ -124,6 +131,7 @@ fn stack_high_water() -> usize {
     core::ptr::addr_of!(_stack_start) as usize - lowest_written()
 }
 
+#[cfg(feature = "bench")]
 /// Stack bytes of one `Simulation::step` on its own: the free stack below
 /// this frame is painted, one step taken, and the depth of the lowest
 /// overwritten word below this frame's stack pointer returned (an upper
@@ -136,16 +144,19 @@ fn step_stack_bytes(sim: &mut dipteran_core::Simulation<f32>) -> Option<usize> {
     Some(here.saturating_sub(lowest_written()))
 }
 
+#[cfg(feature = "bench")]
 #[inline(never)]
 fn step_once(sim: &mut dipteran_core::Simulation<f32>) -> Option<()> {
     let dt = sim.internal_step_s();
     sim.step(&Default::default(), dt).ok()
 }
 
+#[cfg(feature = "bench")]
 fn ticks_since(start: u32) -> u32 {
     start.wrapping_sub(SYST::get_current()) & 0x00FF_FFFF
 }
 
+#[cfg(feature = "bench")]
 /// A loop of exactly `2 * n + 3` instructions (SysTick calibration).
 #[inline(never)]
 fn known_loop(n: u32) {
@@ -161,6 +172,7 @@ fn known_loop(n: u32) {
     }
 }
 
+#[cfg(feature = "bench")]
 /// Mean SysTick ticks per step of `steps` steps of `fidelity`.
 fn measure(
     model: &Model<f32>,
@@ -179,6 +191,7 @@ fn measure(
     Some(ticks_since(t0) / steps)
 }
 
+#[cfg(feature = "bench")]
 /// `Simulation::step` averaged with the haltere off: the controls hold
 /// still, so the node frames are computed once (cached) for all steps.
 #[inline(never)]
@@ -207,6 +220,7 @@ fn simulation_without_haltere(out: &mut Out, model: &Model<f32>) -> Option<()> {
     Some(())
 }
 
+#[cfg(feature = "bench")]
 #[inline(never)]
 fn bench(out: &mut Out) -> Option<()> {
     // One SysTick tick per 40 instructions under -icount shift=0 on
@@ -451,6 +465,7 @@ fn main() -> ! {
         len: 0,
     };
     ok &= out.host.is_some();
+    #[cfg(feature = "bench")]
     if let Some(mut peripherals) = cortex_m::Peripherals::take() {
         let syst = &mut peripherals.SYST;
         syst.set_clock_source(SystClkSource::Core);
@@ -469,13 +484,16 @@ fn main() -> ! {
     out.text("# stack_high_water_scenario_bytes ")
         .size(stack_high_water())
         .text("\n");
-    if bench(&mut out).is_none() {
-        out.text("# benchmark failed\n");
-        ok = false;
+    #[cfg(feature = "bench")]
+    {
+        if bench(&mut out).is_none() {
+            out.text("# benchmark failed\n");
+            ok = false;
+        }
+        out.text("# stack_high_water_bytes ")
+            .size(stack_high_water())
+            .text("\n");
     }
-    out.text("# stack_high_water_bytes ")
-        .size(stack_high_water())
-        .text("\n");
     out.flush();
     debug::exit(if ok {
         debug::EXIT_SUCCESS

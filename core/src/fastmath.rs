@@ -62,12 +62,13 @@ pub trait Kernels: Sized + Copy + 'static {
     /// [`sqrt_f32`], one instruction on a Cortex-M4F.
     fn inverse_square_root(self) -> Self;
     /// `(sin x, cos x)` for `|x| > 1e5`, infinity or NaN (NaN for the last
-    /// two). `f64`: `libm`'s exact reduction. `f32`: the exact remainder of
-    /// `x` by the `f64` value of `2 pi` (`libm::fmod`), then the kernel of
-    /// [`sin_cos`]: absolute error below `5e-7 + 2.5e-16 |x|` (tested), far
-    /// below the input's own rounding there (`|x| > 1e5` has an ulp of
-    /// `0.0078`); `libm`'s `sinf` would bring its `f64` reduction tables
-    /// into a firmware (about 10 kB of flash).
+    /// two). `f64`: `libm`'s exact reduction. `f32`: `x` in turns modulo 1
+    /// by integer arithmetic on its 24-bit mantissa and 64 bits of `1 / (2
+    /// pi)` (Payne-Hanek; no `f64` arithmetic), the remainder in `[-pi,
+    /// pi)` rounded once to `f32`, then the kernel of [`sin_cos`]: absolute
+    /// error below `5e-7` up to `f32::MAX` (tested); `libm`'s `sinf` would
+    /// bring its `f64` reduction tables into a firmware (about 10 kB of
+    /// flash). Smaller `|x|` go to [`sin_cos`].
     fn sin_cos_far(self) -> (Self, Self);
 }
 
@@ -232,26 +233,78 @@ impl Kernels for f32 {
     }
     #[inline(never)]
     fn sin_cos_far(self) -> (f32, f32) {
-        // In f64, x - k 2pi with k = round(x / 2pi) and 2pi in two parts:
-        // the high part has 26 bits, so k times it is exact up to |x| of
-        // about 4e8; beyond, the product's rounding leaves at most 1.1e-16
-        // |x|, which the next pass reduces (three passes from f32::MAX).
-        // The remainder, |r| <= pi (rounded to f32 within 1.2e-7), takes
-        // the kernel; NaN and infinity give NaN.
-        const TWO_PI_HI: f64 = 6.283_185_362_815_857;
-        const TWO_PI_LO: f64 = -5.563_627_045_666_846_6e-8;
-        let mut remainder = f64::from(self);
-        for _ in 0..4 {
-            let k = libm::round(remainder * (0.5 * core::f64::consts::FRAC_1_PI));
-            remainder = (remainder - k * TWO_PI_HI) - k * TWO_PI_LO;
-        }
-        let r = remainder as f32;
-        if !(r.abs() <= 4.0) {
+        let bits = self.to_bits();
+        let biased_exponent = (bits >> 23) & 0xFF;
+        if biased_exponent == 0xFF {
             return (f32::NAN, f32::NAN);
         }
+        // One inlined copy of the kernel, for both.
+        let r = if self.abs() <= 1e5 {
+            self
+        } else {
+            reduced_far(bits)
+        };
         sin_cos(r)
     }
 }
+
+/// `x` (as its bits, `1e5 < |x| <= f32::MAX`) modulo `2 pi`, in `[-pi, pi]`
+/// (see [`Kernels::sin_cos_far`]).
+#[inline(always)]
+fn reduced_far(bits: u32) -> f32 {
+    let biased_exponent = (bits >> 23) & 0xFF;
+    // |x| = m 2^e, m the 24-bit mantissa, e = biased - 150 in [-7, 104].
+    // The bits of 1/(2 pi) from position e + 1 on are frac(2^e / (2 pi)),
+    // in the padded table from index e + 32 (the pad is position <= 0).
+    let mantissa = u64::from((bits & 0x007F_FFFF) | 0x0080_0000);
+    let start = biased_exponent.saturating_sub(118);
+    let word = (start / 32) as usize;
+    let shift = start % 32;
+    let (Some(&w0), Some(&w1), Some(&w2)) = (
+        FRAC_1_TWO_PI_WORDS.get(word),
+        FRAC_1_TWO_PI_WORDS.get(word + 1),
+        FRAC_1_TWO_PI_WORDS.get(word + 2),
+    ) else {
+        return f32::NAN;
+    };
+    // 64 bits of the window (what shifts out above is whole turns).
+    let high = (u64::from(w0) << 32) | u64::from(w1);
+    let window = (high << shift) | (u64::from(w2) >> (32 - shift));
+    // m * window modulo 2^64: |x| in turns modulo 1, in units of 2^-64
+    // (the bits beyond the window add under m 2^-64 < 2^-40 turns).
+    let low_product = (window & 0xFFFF_FFFF) * mantissa;
+    let high_product = (window >> 32) * mantissa;
+    let turns = low_product.wrapping_add(high_product << 32);
+    // As a signed fraction in [-1/2, 1/2), 2^-32 turns (1.5e-9 rad) a
+    // unit; times 2 pi 2^29 it is the angle in units of 2^-61 rad, which
+    // the conversion rounds once (by at most 1.2e-7 for |r| <= pi).
+    let turns_q32 = ((turns as i64) >> 32) as i32;
+    let angle_q61 = i64::from(turns_q32) * TWO_PI_Q29;
+    let magnitude = angle_q61 as f32 * f32::from_bits((127 - 61) << 23);
+    if bits >> 31 == 1 {
+        -magnitude
+    } else {
+        magnitude
+    }
+}
+
+/// The binary digits of `1 / (2 pi)` = 0.28BE60DB... (hexadecimal), 32
+/// to a word, most significant first, after one word of zeros (positions
+/// -31..0, so a window may start before the binary point): 192 bits, enough
+/// for a window of 64 bits starting at any position up to 137. Checked
+/// against the hexadecimal digits of `pi` in the tests.
+const FRAC_1_TWO_PI_WORDS: [u32; 7] = [
+    0,
+    0x28BE_60DB,
+    0x9391_054A,
+    0x7F09_D5F4,
+    0x7D4D_3770,
+    0x36D8_A566,
+    0x4F10_E410,
+];
+
+/// `2 pi 2^29` rounded to the nearest integer.
+const TWO_PI_Q29: i64 = 0xC90F_DAA2;
 
 mod generated {
     // Written by build.rs from the exact fits in f64.
@@ -467,7 +520,7 @@ mod tests {
     #[test]
     fn sin_cos_far_arguments_in_f32() {
         // Logarithmically spaced above 1e5 up to f32::MAX, both signs:
-        // against libm in f64 at the f32 input, within 5e-7 + 2.5e-16 |x|.
+        // against libm in f64 at the f32 input, within 5e-7.
         let mut worst = 0.0f64;
         for i in 1..=20_000 {
             let magnitude = 1e5f64 * (3.4e38f64 / 1e5).powf(f64::from(i) / 20_000.0);
@@ -476,8 +529,7 @@ mod tests {
                 let xd = f64::from(x);
                 let excess = (f64::from(s) - libm::sin(xd))
                     .abs()
-                    .max((f64::from(c) - libm::cos(xd)).abs())
-                    - 2.5e-16 * xd.abs();
+                    .max((f64::from(c) - libm::cos(xd)).abs());
                 if excess > worst {
                     worst = excess;
                     extern crate std;
@@ -490,6 +542,89 @@ mod tests {
             let (s, c) = sin_cos(x);
             assert!(s.is_nan() && c.is_nan(), "{x}");
         }
+        // Every binary exponent above 1e5 (each table window), the largest
+        // and smallest mantissa, and arguments that a small angle separates
+        // from a multiple of 2 pi (the reduction's cancellation).
+        let mut checked = 0;
+        for biased in 143u32..=254 {
+            for mantissa in [0, 1, 0x2A_AAAA, 0x7F_FFFF] {
+                let x = f32::from_bits((biased << 23) | mantissa);
+                if x <= 1e5 {
+                    continue;
+                }
+                for x in [x, -x] {
+                    let (s, c) = sin_cos(x);
+                    let xd = f64::from(x);
+                    assert!((f64::from(s) - libm::sin(xd)).abs() < 5e-7, "sin {x:e}");
+                    assert!((f64::from(c) - libm::cos(xd)).abs() < 5e-7, "cos {x:e}");
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 800, "{checked}");
+        for k in [20_000.0f64, 1e6, 3e7, 1e12] {
+            let near = (k * core::f64::consts::TAU) as f32;
+            let (s, _) = sin_cos(near);
+            let exact = libm::sin(f64::from(near));
+            assert!(
+                (f64::from(s) - exact).abs() < 5e-7 * exact.abs().max(1e-3),
+                "{near:e}"
+            );
+        }
+        // Below 1e5 it is sin_cos itself.
+        assert_eq!(1234.5f32.sin_cos_far(), sin_cos(1234.5f32));
+    }
+
+    #[test]
+    fn the_bits_of_one_over_two_pi_are_those_of_pi() {
+        // pi 2^576, rounded down: 3 and the first 576 fraction bits of pi
+        // (0x243F6A88 ..., as in Blowfish's P-array), most significant first.
+        const PI: [u32; 19] = [
+            3,
+            0x243F_6A88,
+            0x85A3_08D3,
+            0x1319_8A2E,
+            0x0370_7344,
+            0xA409_3822,
+            0x299F_31D0,
+            0x082E_FA98,
+            0xEC4E_6C89,
+            0x4528_21E6,
+            0x38D0_1377,
+            0xBE54_66CF,
+            0x34E9_0C6C,
+            0xC0AC_29B7,
+            0xC97C_50DD,
+            0x3F84_D5B5,
+            0xB547_0917,
+            0x9216_D5D9,
+            0x8979_FB1B,
+        ];
+        assert_eq!(FRAC_1_TWO_PI_WORDS[0], 0);
+        let table = &FRAC_1_TWO_PI_WORDS[1..];
+        // T = floor(2^192 / (2 pi)) holds exactly when 2^767 - T PI lies in
+        // [0, 4 2^576): T pi is in (2^191 - pi, 2^191] and PI is below
+        // pi 2^576 by less than 1. Schoolbook product, least significant
+        // 32-bit limb first.
+        let mut product = [0u64; 26];
+        for (i, &t) in table.iter().rev().enumerate() {
+            for (j, &p) in PI.iter().rev().enumerate() {
+                let partial = u64::from(t) * u64::from(p);
+                product[i + j] += partial & 0xFFFF_FFFF;
+                product[i + j + 1] += partial >> 32;
+            }
+            for k in 0..25 {
+                product[k + 1] += product[k] >> 32;
+                product[k] &= 0xFFFF_FFFF;
+            }
+        }
+        // 2^767 - 4 2^576 <= T PI < 2^767, limb by limb.
+        assert_eq!(product[24], 0);
+        assert_eq!(product[23], 0x7FFF_FFFF);
+        assert!(product[19..23].iter().all(|&limb| limb == 0xFFFF_FFFF));
+        assert!(product[18] >= 0xFFFF_FFFC, "{:x}", product[18]);
+        assert_eq!(TWO_PI_Q29, 3_373_259_426);
+        assert!((TWO_PI_Q29 as f64 / (1u64 << 29) as f64 - core::f64::consts::TAU).abs() < 1e-9);
     }
 
     #[test]

@@ -24,9 +24,9 @@ use core::fmt::Write;
 use cortex_m::peripheral::{syst::SystClkSource, SYST};
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
-use dipteran_core::{HaltereConfig, Model};
 #[cfg(feature = "bench")]
 use dipteran_core::{Fidelity, Inputs, Params, PhaseRule, SpanModel, State};
+use dipteran_core::{HaltereConfig, Model};
 
 // The firmware runs the scenario's parts itself (`run_scenario`), its
 // set-up from the crate compiled for size.

@@ -246,10 +246,7 @@ pub(crate) fn step_with_memo<T: Real>(
     let geometry = model.geometry_in(memo.plane);
     let mut next = match (fidelity, cache) {
         (Fidelity::TimeResolved, _) => time_resolved_rk4(model, state, inputs, &geometry, dt, memo),
-        (Fidelity::Averaged, None) => averaged_rk4(model, state, inputs, &geometry, dt),
-        (Fidelity::Averaged, Some(cache)) => {
-            averaged_rk4_cached(model, state, inputs, &geometry, dt, cache)
-        }
+        (Fidelity::Averaged, cache) => averaged_rk4(model, state, inputs, &geometry, dt, cache),
     };
     next.phase_rad = wrap_phase(next.phase_rad);
     if !all_finite(&next.to_array()) {
@@ -395,9 +392,10 @@ fn time_resolved_rk4<T: Real>(
     })
 }
 
-/// The averaged model's RK4 step with the node frames computed for it, in
-/// a frame of its own (the frames need not burden the time-resolved step's
-/// stack).
+/// The averaged model's RK4 step with the node frames computed for it
+/// (their stroke angles from `cache` when given: the same frames, to the
+/// bit), in a frame of its own (the frames need not burden the
+/// time-resolved step's stack).
 #[inline(never)]
 fn averaged_rk4<T: Real>(
     model: &Model<T>,
@@ -405,31 +403,13 @@ fn averaged_rk4<T: Real>(
     inputs: &Inputs<T>,
     geometry: &crate::aerodynamics::WingGeometry<T>,
     dt: T,
+    cache: Option<&mut crate::model::NodeFrameCache<T>>,
 ) -> State<T> {
     let mut frames = crate::model::FramesAtNodes::new();
-    let stroke = model.frames_at_nodes(&inputs.controls, &mut frames);
-    averaged_rk4_with(
-        model,
-        state,
-        inputs,
-        geometry,
-        dt,
-        stroke.map(|stroke| (stroke, frames.as_slice())),
-    )
-}
-
-/// [`averaged_rk4`] with the stroke angles at the nodes from `cache`.
-#[inline(never)]
-fn averaged_rk4_cached<T: Real>(
-    model: &Model<T>,
-    state: &State<T>,
-    inputs: &Inputs<T>,
-    geometry: &crate::aerodynamics::WingGeometry<T>,
-    dt: T,
-    cache: &mut crate::model::NodeFrameCache<T>,
-) -> State<T> {
-    let mut frames = crate::model::FramesAtNodes::new();
-    let stroke = model.frames_at_nodes_cached(&inputs.controls, cache, &mut frames);
+    let stroke = match cache {
+        Some(cache) => model.frames_at_nodes_cached(&inputs.controls, cache, &mut frames),
+        None => model.frames_at_nodes(&inputs.controls, &mut frames),
+    };
     averaged_rk4_with(
         model,
         state,
